@@ -1,0 +1,24 @@
+#pragma once
+// A configuration problem, with everything a person needs to fix it:
+// the file, the line (0 when unknown), the field path and the offending value.
+
+#include <stdexcept>
+#include <string>
+
+namespace ehs::config {
+
+class ConfigError : public std::runtime_error {
+ public:
+  ConfigError(std::string file, int line, std::string field, std::string problem);
+
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& field() const { return field_; }
+
+ private:
+  std::string file_;
+  int line_;
+  std::string field_;
+};
+
+}  // namespace ehs::config
