@@ -35,21 +35,21 @@ find_package(spdlog REQUIRED)
 # Where shipped configuration lives, so binaries find presets without a path.
 set(EHS_CONFIG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/configs")
 
-add_subdirectory(idl)
-add_subdirectory(config)
-add_subdirectory(plant_sim)
-add_subdirectory(controller)
-add_subdirectory(supervisor)
-add_subdirectory(sim)
-
-if(EHS_BUILD_DDS)
-  find_package(fastcdr REQUIRED)
-  find_package(fastrtps 2.9 REQUIRED)
-  foreach(dir services dashboard_cli)
+# Each folder is one part of the architecture (docs/architecture.md).
+function(ehs_add_parts)
+  foreach(dir ${ARGN})
     if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
       add_subdirectory(${dir})
     endif()
   endforeach()
+endfunction()
+
+ehs_add_parts(idl config plant_sim controller supervisor recording sim)
+
+if(EHS_BUILD_DDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps 2.9 REQUIRED)
+  ehs_add_parts(services dashboard_cli)
 endif()
 
 if(EHS_BUILD_TESTS)

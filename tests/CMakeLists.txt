@@ -1,0 +1,18 @@
+# Tests mirror the source tree; each folder registers its own executables.
+include(GoogleTest)
+
+# ehs_add_test(NAME SOURCES... LIBS ...): one GoogleTest executable, its tests
+# discovered individually by ctest.
+function(ehs_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main ehs_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+
+foreach(dir config plant_sim controller supervisor recording sim services dashboard_cli container)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()
