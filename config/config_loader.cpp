@@ -17,12 +17,12 @@ namespace pb = google::protobuf;
 // Collects the first parse error of the text-format parser with its position.
 class FirstErrorCollector : public pb::io::ErrorCollector {
  public:
-  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+  void AddError(int at_line, pb::io::ColumnNumber at_column, const std::string& what) override {
     if (!has_error) {
       has_error = true;
-      this->line = line + 1;  // the parser counts from 0
-      this->column = column + 1;
-      this->message = message;
+      line = at_line + 1;  // the parser counts from 0
+      column = at_column + 1;
+      message = what;
     }
   }
   void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
@@ -183,7 +183,7 @@ std::string resolve_config_path(const std::string& name) {
   std::ifstream direct(name);
   if (direct) return name;
   const char* env = std::getenv("EHS_CONFIG_DIR");
-  for (const std::string dir : {std::string(env ? env : ""), std::string(EHS_CONFIG_DIR)}) {
+  for (const std::string& dir : {std::string(env ? env : ""), std::string(EHS_CONFIG_DIR)}) {
     if (dir.empty()) continue;
     const std::string candidate = dir + "/" + name;
     std::ifstream f(candidate);

@@ -23,6 +23,6 @@ foreach(proto ${EHS_PROTO_FILES})
 endforeach()
 
 add_library(ehs_proto STATIC ${EHS_PROTO_SRCS} ${EHS_PROTO_HDRS})
-target_include_directories(ehs_proto PUBLIC ${EHS_PROTO_OUT})
+target_include_directories(ehs_proto SYSTEM PUBLIC ${EHS_PROTO_OUT})
 target_link_libraries(ehs_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(ehs_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
