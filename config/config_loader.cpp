@@ -1,5 +1,7 @@
 #include "config/config_loader.h"
 
+#include "idl/ehs_options.pb.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
