@@ -181,6 +181,14 @@ void apply_gains_preset(const std::string& path, Scenario* scenario) {
   validate(*scenario, resolved);
 }
 
+std::string gains_preset_file(const std::string& preset) {
+  const std::string ext = ".pbtxt";
+  const bool is_path = preset.find('/') != std::string::npos ||
+                       (preset.size() > ext.size() &&
+                        preset.compare(preset.size() - ext.size(), ext.size(), ext) == 0);
+  return is_path ? preset : "gains/" + preset + ext;
+}
+
 std::string resolve_config_path(const std::string& name) {
   std::ifstream direct(name);
   if (direct) return name;

@@ -24,6 +24,10 @@ void load_file(const std::string& path, google::protobuf::Message* msg);
 
 Scenario load_scenario(const std::string& path);
 
+// A preset name ("stable", "paper") names configs/gains/<name>.pbtxt; anything
+// with a '/' or ending in .pbtxt is a file path and is returned as is.
+std::string gains_preset_file(const std::string& preset);
+
 // Merges a gains preset (a ControllerConfig text file) into scenario.controller.
 void apply_gains_preset(const std::string& path, Scenario* scenario);
 

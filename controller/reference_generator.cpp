@@ -1,0 +1,67 @@
+#include "controller/reference_generator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ehs::control {
+namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
+}
+
+ReferenceGenerator::ReferenceGenerator(const config::Reference& ref) {
+  const auto add = [this](const config::SineReference& s) {
+    sines_.push_back({s.amplitude_m(), kTwoPi * s.frequency_hz(), s.phase_rad(), s.offset_m()});
+  };
+  switch (ref.kind_case()) {
+    case config::Reference::kPointToPoint:
+      kind_ = Kind::kPointToPoint;
+      move_ = ref.point_to_point();
+      break;
+    case config::Reference::kMultiSine:
+      for (const auto& s : ref.multi_sine().component()) add(s);
+      if (!ref.multi_sine().component().empty()) {
+        fundamental_hz_ = ref.multi_sine().component(0).frequency_hz();
+      }
+      break;
+    case config::Reference::kSine:
+      add(ref.sine());
+      fundamental_hz_ = ref.sine().frequency_hz();
+      break;
+    case config::Reference::KIND_NOT_SET:
+      // The paper's reference (the schema defaults of SineReference).
+      add(config::SineReference());
+      fundamental_hz_ = config::SineReference().frequency_hz();
+      break;
+  }
+}
+
+ReferenceSample ReferenceGenerator::at(double t) const {
+  ReferenceSample r;
+  if (kind_ == Kind::kPointToPoint) {
+    const double tm = move_.move_time_s();
+    const double tau = std::clamp((t - move_.start_time_s()) / tm, 0.0, 1.0);
+    const double dx = move_.end_m() - move_.start_m();
+    const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau, t6 = t5 * tau,
+                 t7 = t6 * tau;
+    const bool moving = tau > 0.0 && tau < 1.0;
+    r.xd = move_.start_m() + dx * (35 * t4 - 84 * t5 + 70 * t6 - 20 * t7);
+    if (moving) {
+      r.xd1 = dx * (140 * t3 - 420 * t4 + 420 * t5 - 140 * t6) / tm;
+      r.xd2 = dx * (420 * t2 - 1680 * t3 + 2100 * t4 - 840 * t5) / (tm * tm);
+      r.xd3 = dx * (840 * tau - 5040 * t2 + 8400 * t3 - 4200 * t4) / (tm * tm * tm);
+    }
+    return r;
+  }
+  for (const Sine& s : sines_) {
+    const double arg = s.omega * t + s.phase;
+    const double sn = std::sin(arg), cs = std::cos(arg);
+    const double w = s.omega;
+    r.xd += s.offset + s.amplitude * sn;
+    r.xd1 += s.amplitude * w * cs;
+    r.xd2 -= s.amplitude * w * w * sn;
+    r.xd3 -= s.amplitude * w * w * w * cs;
+  }
+  return r;
+}
+
+}  // namespace ehs::control

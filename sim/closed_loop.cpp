@@ -1,0 +1,54 @@
+#include "sim/closed_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller/control_law_factory.h"
+#include "controller/reference_generator.h"
+#include "controller/sensor_filter.h"
+#include "plant_sim/hydraulic_plant.h"
+#include "plant_sim/sensor_model.h"
+
+namespace ehs::sim {
+
+RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law_name,
+                          const RunOptions& options) {
+  const double dt = scenario.sample_time_s();
+  const auto steps = static_cast<std::uint64_t>(std::llround(scenario.duration_s() / dt));
+  const double limit = scenario.controller().current_limit_ma();
+
+  plant::HydraulicPlant plant(scenario.plant(), scenario.load());
+  plant::SensorModel sensors(scenario.sensor());
+  control::SensorFilter filter(scenario.filter(), dt);
+  control::ReferenceGenerator reference(scenario.reference());
+  auto law = control::make_control_law(law_name, scenario.controller(), dt);
+  TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
+
+  LoopSample s;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    s.k = k;
+    s.t = t;
+    s.truth = plant.state();
+    s.sensor = sensors.sample(s.truth, t, k);
+    s.filtered = filter.filter(s.sensor);
+    s.reference = reference.at(t);
+    s.control = law->update(s.filtered, s.reference, dt);
+    s.u_applied_ma = std::clamp(s.control.u_ma, -limit, limit);
+    metrics.add(t, s.reference.xd, s.truth.x1, s.u_applied_ma);
+    if (options.on_sample) {
+      s.load_force_n = plant.load_force_n();
+      s.true_xb3 = plant.true_xb3();
+      options.on_sample(s);
+    }
+    plant.step(s.u_applied_ma, dt);
+  }
+
+  RunResult r;
+  r.scenario = scenario.name();
+  r.law = std::string(law_name);
+  r.metrics = metrics.result();
+  return r;
+}
+
+}  // namespace ehs::sim

@@ -1,0 +1,129 @@
+// ehs-sim: the in-process simulator. Fast, deterministic, for design work,
+// sweeps and tests (docs/architecture.md, "one idea", way 1).
+//
+//   ehs-sim table1 [--gains PRESET] [--json] [--threads N]
+//   ehs-sim run --scenario FILE --controller NAME [--gains PRESET] [--noise] --out trace.csv
+//   ehs-sim open-loop --input u.csv [--scenario FILE] --out trace.csv
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "config/config_loader.h"
+#include "controller/control_law_factory.h"
+#include "plant_sim/open_loop.h"
+#include "sim/closed_loop.h"
+#include "sim/table1.h"
+#include "sim/trace_writer.h"
+
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitFailure = 1;
+
+std::ofstream open_output(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  return out;
+}
+
+void print_metrics(const ehs::sim::RunResult& r) {
+  const auto& m = r.metrics;
+  std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
+              "max|u| = %.3f mA, saturated = %.2f %%\n",
+              r.scenario.c_str(), r.law.c_str(), m.max_error_mm, m.mean_error_mm,
+              m.phase_lag_deg, m.max_error_after_settle_mm, m.max_abs_u_ma, m.saturated_percent);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ehs-sim: in-process simulation of the electro-hydraulic servo axis"};
+  app.require_subcommand(1);
+
+  std::string gains = "stable";
+  bool json = false;
+  unsigned threads = 0;
+  auto* table1 = app.add_subcommand("table1", "Reproduce the paper's Table 1 (3 laws x 3 conditions, "
+                                              "noise-free and with sensor noise)");
+  table1->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
+      ->capture_default_str();
+  table1->add_flag("--json", json, "Print JSON instead of the table");
+  table1->add_option("--threads", threads, "Worker threads (0 = one per core)")->capture_default_str();
+
+  std::string scenario_file = "condition1_nominal.pbtxt";
+  std::string law = "narc";
+  std::string out_file;
+  bool noise = false;
+  auto* run = app.add_subcommand("run", "Run one scenario and write its per-sample trace");
+  run->add_option("--scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
+      ->capture_default_str();
+  run->add_option("--controller", law, "Control law: pid, drc or narc")->capture_default_str();
+  run->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
+      ->capture_default_str();
+  run->add_flag("--noise", noise, "Switch the standard sensor noise on");
+  run->add_option("--out", out_file, "Trace CSV to write")->required();
+
+  std::string input_file;
+  auto* open_loop = app.add_subcommand("open-loop", "Drive the plant with a valve-current CSV (t, u)");
+  open_loop->add_option("--input", input_file, "CSV with columns t (s), u (mA)")->required();
+  open_loop->add_option("--scenario", scenario_file, "Scenario for the plant and sample time")
+      ->capture_default_str();
+  open_loop->add_option("--out", out_file, "Trace CSV to write")->required();
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (table1->parsed()) {
+      const auto cases = ehs::sim::table1_cases(gains);
+      const auto entries = ehs::sim::run_table1(
+          cases,
+          [](const ehs::sim::Table1Case& c) {
+            return ehs::sim::run_closed_loop(c.scenario, c.law).metrics;
+          },
+          threads);
+      if (json) {
+        ehs::sim::print_table1_json(std::cout, entries);
+      } else {
+        ehs::sim::print_table1(std::cout, entries);
+      }
+      return 0;
+    }
+    if (run->parsed()) {
+      auto scenario = ehs::config::load_scenario(scenario_file);
+      ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &scenario);
+      if (noise) scenario.mutable_sensor()->set_noise_enabled(true);
+      auto out = open_output(out_file);
+      ehs::sim::TraceWriter writer(out);
+      ehs::sim::RunOptions options;
+      options.on_sample = [&writer](const ehs::sim::LoopSample& s) { writer.write(s); };
+      const auto result = ehs::sim::run_closed_loop(scenario, law, options);
+      out.flush();
+      if (!out) throw std::runtime_error(out_file + ": write failed");
+      print_metrics(result);
+      return 0;
+    }
+    if (open_loop->parsed()) {
+      const auto scenario = ehs::config::load_scenario(scenario_file);
+      auto out = open_output(out_file);
+      ehs::plant::run_open_loop(scenario, input_file, out);
+      out.flush();
+      if (!out) throw std::runtime_error(out_file + ": write failed");
+      return 0;
+    }
+  } catch (const ehs::config::ConfigError& e) {
+    std::cerr << "ehs-sim: configuration error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "ehs-sim: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "ehs-sim: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return 0;
+}
