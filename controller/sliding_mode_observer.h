@@ -24,6 +24,8 @@ class SlidingModeObserver {
   // One sample: returns the filtered estimate of d(xb3)/dt.
   double update(double xb3);
   double estimate() const { return filter_.value(); }
+  // The observer's internal copy w1 of xb3.
+  double tracked() const { return w1_; }
   void reset();
   // Start tracking xb3 from its current value with a zero rate estimate.
   void reset_to(double xb3);

@@ -1,0 +1,69 @@
+// One typed suite over every law behind the ControlLaw interface (style lesson 2).
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "controller/control_law_factory.h"
+#include "controller/reference_generator.h"
+
+namespace ehs::control {
+namespace {
+
+constexpr double kT = 1e-3;
+
+class EveryLaw : public ::testing::TestWithParam<const char*> {
+ protected:
+  std::unique_ptr<ControlLaw> make() {
+    config::ControllerConfig cfg;
+    return make_control_law(GetParam(), cfg, kT);
+  }
+  static FilteredState state(int k) {
+    FilteredState f;
+    f.t = k * kT;
+    f.x1 = 0.001 * std::sin(0.01 * k);
+    f.x2 = 0.01 * std::cos(0.01 * k);
+    f.p1 = 2.4e6 + 1e5 * std::sin(0.003 * k);
+    f.p2 = 3.5e6;
+    return f;
+  }
+};
+
+TEST_P(EveryLaw, HasItsName) { EXPECT_EQ(make()->name(), GetParam()); }
+
+TEST_P(EveryLaw, ResetRestoresTheInitialBehaviourExactly) {
+  auto law = make();
+  ReferenceGenerator ref{config::Reference()};
+  std::vector<double> first;
+  for (int k = 0; k < 500; ++k) first.push_back(law->update(state(k), ref.at(k * kT), kT).u_ma);
+  law->reset();
+  for (int k = 0; k < 500; ++k) {
+    ASSERT_EQ(law->update(state(k), ref.at(k * kT), kT).u_ma, first[k]) << "sample " << k;
+  }
+}
+
+TEST_P(EveryLaw, OutputIsFiniteAndWithinTheLimit) {
+  auto law = make();
+  ReferenceGenerator ref{config::Reference()};
+  for (int k = 0; k < 2000; ++k) {
+    const auto out = law->update(state(k), ref.at(k * kT), kT);
+    ASSERT_TRUE(std::isfinite(out.u_ma));
+    ASSERT_LE(std::abs(out.u_ma), config::ControllerConfig().current_limit_ma());
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Laws, EveryLaw, ::testing::Values("pid", "drc", "narc"));
+
+TEST(ControlLawFactory, UnknownNameIsRejectedWithTheKnownOnes) {
+  try {
+    make_control_law("lqr", config::ControllerConfig(), kT);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'lqr'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("pid, drc, narc"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ehs::control
