@@ -1,0 +1,101 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  QoS of the EHS Rig, loaded by every process (ehs-plant, ehs-filter,
+  ehs-controller, ehs-supervisor, ehs-rig, ehsctl). Override with --qos FILE or
+  qos_profile_file in the rig config (idl/ehs_rig.proto).
+
+  This file gives the policy kinds. The durations (deadline, liveliness lease
+  and announcement, participant lease and announcement), the transports, the
+  discovery mode and data-sharing come from the rig config and replace what is
+  written here, so every number is validated in one place
+  (services/pubsub/dds_participant.cpp applies them).
+
+  Profile names are fixed (services/pubsub/qos_profiles.h).
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="ehs_participant">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- Replaced by timing.participant_lease_s / _announcement_s. -->
+            <leaseDuration><sec>1</sec></leaseDuration>
+            <leaseAnnouncement><sec>0</sec><nanosec>250000000</nanosec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      Loop topics (sensor sample, filtered state, valve request, valve command):
+      one sample per period. BEST_EFFORT: a late sample is worth less than the
+      next one, and lockstep re-sends a lost one (timing.lockstep_resend_s).
+      Writer history 8 rather than 1: with data-sharing, depth 1 lost 10-25 of
+      10 000 samples in the measurements (docs/distributed-rig.md).
+    -->
+    <data_writer profile_name="ehs_loop_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ehs_loop_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind></liveliness>
+      </qos>
+    </data_reader>
+
+    <!--
+      State topics (supervisor status, mode acks, timing stats, service state):
+      RELIABLE + TRANSIENT_LOCAL so a late client sees the current value at once.
+    -->
+    <data_writer profile_name="ehs_state_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ehs_state_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- Operator commands (mode commands): RELIABLE, VOLATILE (an old command is no command). -->
+    <data_writer profile_name="ehs_command_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ehs_command_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,42 @@
+# The DDS side of the rig (docs/distributed-rig.md): topic types generated from
+# idl/ehs_topics.idl, conversions, timing, the pub/sub abstraction with its
+# in-memory twin, the loop logic of each process, the executables and the
+# launcher. Only this folder (and dashboard_cli/) links Fast DDS.
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# --- Topic types: generated at build time into the build tree, never committed.
+set(EHS_IDL ${CMAKE_SOURCE_DIR}/idl/ehs_topics.idl)
+set(EHS_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(EHS_IDL_DIR ${EHS_IDL_OUT}/idl)
+set(EHS_IDL_TYPES ${EHS_IDL_DIR}/ehs_topics.h ${EHS_IDL_DIR}/ehs_topics.cxx)
+set(EHS_IDL_PUBSUB ${EHS_IDL_DIR}/ehs_topicsPubSubTypes.h ${EHS_IDL_DIR}/ehs_topicsPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${EHS_IDL_TYPES} ${EHS_IDL_PUBSUB}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${EHS_IDL_DIR}
+  COMMAND ${FASTDDSGEN} -replace -d ${EHS_IDL_DIR} ${EHS_IDL}
+  DEPENDS ${EHS_IDL}
+  COMMENT "fastddsgen ehs_topics.idl"
+  VERBATIM)
+
+# The types alone need fastcdr only: conversions and the loop logic are tested
+# without DDS. Generated code gets no project warning flags.
+add_library(ehs_topic_types STATIC ${EHS_IDL_TYPES})
+target_include_directories(ehs_topic_types SYSTEM PUBLIC ${EHS_IDL_OUT} ${EHS_IDL_DIR})
+target_link_libraries(ehs_topic_types PUBLIC fastcdr)
+target_include_directories(ehs_topic_types SYSTEM PUBLIC
+  $<TARGET_PROPERTY:fastrtps,INTERFACE_INCLUDE_DIRECTORIES>)  # header-only fixed_string
+
+add_library(ehs_topic_pubsub STATIC ${EHS_IDL_PUBSUB})
+target_link_libraries(ehs_topic_pubsub PUBLIC ehs_topic_types fastrtps)
+
+# --- No DDS: conversions, timing classification, rig config, in-memory bus.
+add_library(ehs_rig_base STATIC
+  topics/conversions.cpp
+  timing/timing_classifier.cpp
+  timing/latency_histogram.cpp
+  timing/arrival_watchdog.cpp
+  timing/topic_monitor.cpp
+  app/rig_config.cpp)
+target_include_directories(ehs_rig_base PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto PRIVATE ehs_warnings)

@@ -1,0 +1,191 @@
+#include "services/app/rig_config.h"
+
+#include <arpa/inet.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/text_format.h>
+
+#include "config/config_loader.h"
+#include "idl/ehs_options.pb.h"
+
+namespace ehs::services {
+namespace {
+
+namespace pb = google::protobuf;
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+// Where a field path was written, from a second parse that records locations
+// (config::load_file has already accepted the text, so this parse succeeds).
+class Locations {
+ public:
+  explicit Locations(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) return;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    pb::TextFormat::Parser parser;
+    parser.WriteLocationsTo(&tree_);
+    ok_ = parser.ParseFromString(ss.str(), &parsed_);
+  }
+
+  // Line (1-based) of `field` inside the sub-message reached by `path`, or 0.
+  int line(std::initializer_list<const char*> path, const char* field) const {
+    if (!ok_) return 0;
+    const pb::Message* msg = &parsed_;
+    const pb::TextFormat::ParseInfoTree* tree = &tree_;
+    for (const char* step : path) {
+      const pb::FieldDescriptor* f = msg->GetDescriptor()->FindFieldByName(step);
+      if (f == nullptr || tree == nullptr) return 0;
+      tree = tree->GetTreeForNested(f, -1);
+      msg = &msg->GetReflection()->GetMessage(*msg, f);
+    }
+    if (tree == nullptr) return 0;
+    const pb::FieldDescriptor* f = msg->GetDescriptor()->FindFieldByName(field);
+    if (f == nullptr) return 0;
+    const auto loc = tree->GetLocation(f, -1);
+    return loc.line >= 0 ? loc.line + 1 : 0;
+  }
+
+ private:
+  config::RigConfig parsed_;
+  pb::TextFormat::ParseInfoTree tree_;
+  bool ok_ = false;
+};
+
+struct Checker {
+  const std::string& origin;
+  const Locations* where;  // may be null (no file)
+
+  int line(std::initializer_list<const char*> path, const char* field) const {
+    return where ? where->line(path, field) : 0;
+  }
+
+  // (min)/(max) of integer fields, which config::load_file leaves alone.
+  void integer_ranges(const pb::Message& msg, const std::string& prefix,
+                      std::initializer_list<const char*> path_hint) const {
+    const pb::Descriptor* d = msg.GetDescriptor();
+    const pb::Reflection* r = msg.GetReflection();
+    for (int i = 0; i < d->field_count(); ++i) {
+      const pb::FieldDescriptor* f = d->field(i);
+      const std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
+      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated()) {
+        nested(r->GetMessage(msg, f), name, f->name());
+        continue;
+      }
+      double v = 0;
+      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_UINT32 && !f->is_repeated()) {
+        v = r->GetUInt32(msg, f);
+      } else {
+        continue;
+      }
+      const auto& o = f->options();
+      const int at = line(path_hint, f->name().c_str());
+      if (o.HasExtension(config::min) && v < o.GetExtension(config::min)) {
+        throw config::ConfigError(origin, at, name,
+                                  "value " + fmt(v) + " is below the minimum " +
+                                      fmt(o.GetExtension(config::min)));
+      }
+      if (o.HasExtension(config::max) && v > o.GetExtension(config::max)) {
+        throw config::ConfigError(origin, at, name,
+                                  "value " + fmt(v) + " is above the maximum " +
+                                      fmt(o.GetExtension(config::max)));
+      }
+    }
+  }
+
+  // RigConfig nests one level only (discovery, timing).
+  void nested(const pb::Message& msg, const std::string& name, const std::string& field) const {
+    if (field == "discovery") integer_ranges(msg, name, {"discovery"});
+    if (field == "timing") integer_ranges(msg, name, {"timing"});
+  }
+
+  void cross_fields(const config::RigConfig& rig) const {
+    const config::RigTiming& t = rig.timing();
+    if (t.too_late_threshold_s() < t.late_threshold_s()) {
+      throw config::ConfigError(origin, line({"timing"}, "too_late_threshold_s"),
+                                "timing.too_late_threshold_s",
+                                "value " + fmt(t.too_late_threshold_s()) +
+                                    " must not be below late_threshold_s = " +
+                                    fmt(t.late_threshold_s()));
+    }
+    if (t.liveliness_announcement_s() >= t.liveliness_lease_s()) {
+      throw config::ConfigError(origin, line({"timing"}, "liveliness_announcement_s"),
+                                "timing.liveliness_announcement_s",
+                                "value " + fmt(t.liveliness_announcement_s()) +
+                                    " must be below liveliness_lease_s = " +
+                                    fmt(t.liveliness_lease_s()));
+    }
+    if (t.participant_announcement_s() >= t.participant_lease_s()) {
+      throw config::ConfigError(origin, line({"timing"}, "participant_announcement_s"),
+                                "timing.participant_announcement_s",
+                                "value " + fmt(t.participant_announcement_s()) +
+                                    " must be below participant_lease_s = " +
+                                    fmt(t.participant_lease_s()));
+    }
+    if (rig.discovery().mode() == config::RigDiscovery::SERVER) {
+      in_addr parsed{};
+      if (inet_pton(AF_INET, rig.discovery().server_address().c_str(), &parsed) != 1) {
+        throw config::ConfigError(origin, line({"discovery"}, "server_address"),
+                                  "discovery.server_address",
+                                  "value \"" + rig.discovery().server_address() +
+                                      "\" is not an IPv4 address (dotted quad)");
+      }
+    }
+    if (rig.qos_profile_file().empty()) {
+      throw config::ConfigError(origin, line({}, "qos_profile_file"), "qos_profile_file",
+                                "must name the Fast DDS XML profile file");
+    }
+  }
+};
+
+}  // namespace
+
+std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
+
+config::RigConfig load_rig_config(const std::string& path) {
+  const std::string resolved = config::resolve_config_path(path);
+  config::RigConfig rig;
+  config::load_file(resolved, &rig);
+  const Locations where(resolved);
+  Checker c{resolved, &where};
+  c.integer_ranges(rig, "", {});
+  c.cross_fields(rig);
+  return rig;
+}
+
+void validate_rig_config(const config::RigConfig& rig, const std::string& origin) {
+  config::validate(rig, origin);
+  Checker c{origin, nullptr};
+  c.integer_ranges(rig, "", {});
+  c.cross_fields(rig);
+}
+
+void check_rig_against_scenario(const config::RigConfig& rig, const config::Scenario& scenario,
+                                const std::string& origin) {
+  const double period = scenario.sample_time_s();
+  const config::RigTiming& t = rig.timing();
+  if (t.watchdog_period_s() < period) {
+    throw config::ConfigError(origin, 0, "timing.watchdog_period_s",
+                              "value " + fmt(t.watchdog_period_s()) +
+                                  " is shorter than the scenario's sample time " + fmt(period) +
+                                  " s: every sample would be a miss");
+  }
+  if (t.deadline_s() < period) {
+    throw config::ConfigError(origin, 0, "timing.deadline_s",
+                              "value " + fmt(t.deadline_s()) +
+                                  " is shorter than the scenario's sample time " + fmt(period) +
+                                  " s: every sample would miss its deadline");
+  }
+}
+
+}  // namespace ehs::services

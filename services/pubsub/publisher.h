@@ -1,0 +1,36 @@
+#pragma once
+// The small publish/subscribe interface the loop logic is written against.
+// Two implementations: Fast DDS (dds_participant.h) and an in-memory twin
+// (in_memory_bus.h) that runs the whole loop in one process for tests.
+// Subscriptions deliver through callbacks; the loop logic (services/nodes/)
+// guards its own state, since DDS may call from several threads.
+
+#include <cstdint>
+#include <functional>
+
+namespace ehs::services {
+
+template <class T>
+class Publisher {
+ public:
+  virtual ~Publisher() = default;
+  virtual void publish(const T& sample) = 0;
+  // Readers currently matched (DDS discovery); the twin reports its subscribers.
+  virtual int matched_readers() const = 0;
+};
+
+// Called with every valid sample and the wall-clock time it was received, ns.
+template <class T>
+using SampleHandler = std::function<void(const T& sample, std::int64_t receive_ns)>;
+
+// What a subscription reports besides samples. Empty members are not called.
+struct ReaderEvents {
+  // A writer of the topic became alive (true) or lost its liveliness (false).
+  std::function<void(bool alive, std::int64_t now_ns)> on_liveliness;
+  // DDS requested-deadline missed; total count since the reader was created.
+  std::function<void(std::uint64_t total_count, std::int64_t now_ns)> on_deadline_missed;
+  // Number of writers now matched.
+  std::function<void(int matched_writers, std::int64_t now_ns)> on_matched;
+};
+
+}  // namespace ehs::services

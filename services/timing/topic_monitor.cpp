@@ -1,0 +1,74 @@
+#include "services/timing/topic_monitor.h"
+
+#include <cstdio>
+#include <utility>
+
+namespace ehs::services {
+namespace {
+constexpr double kNsPerUs = 1e3;
+constexpr double kP50 = 0.50;
+constexpr double kP99 = 0.99;
+constexpr double kP999 = 0.999;
+}  // namespace
+
+TopicMonitor::TopicMonitor(std::string topic, TimingThresholds thresholds,
+                           std::int64_t watchdog_period_ns)
+    : topic_(std::move(topic)), classifier_(thresholds), watchdog_(watchdog_period_ns) {}
+
+Arrival TopicMonitor::on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns) {
+  const Arrival a = classifier_.classify(stamp.seq(), stamp.origin_time_ns(), receive_ns);
+  if (a != Arrival::kDuplicate) {
+    watchdog_.on_arrival(receive_ns);
+    ages_.add(receive_ns - stamp.origin_time_ns());
+  }
+  return a;
+}
+
+msg::TimingStats TopicMonitor::report(const std::string& service, std::int64_t now_ns,
+                                      bool final_report) const {
+  msg::TimingStats s;
+  s.service(service);
+  s.topic(topic_);
+  s.publish_time_ns(now_ns);
+  s.final_report(final_report);
+  const ArrivalCounts& c = classifier_.counts();
+  s.received(c.received);
+  s.on_time(c.on_time);
+  s.late(c.late);
+  s.too_late(c.too_late);
+  s.lost(c.lost);
+  s.duplicate(c.duplicate);
+  s.watchdog_misses(watchdog_.misses());
+  s.deadline_misses(deadline_misses_);
+  s.liveliness_lost(liveliness_lost_);
+  s.overruns(overruns_);
+  s.latency_p50_us(static_cast<double>(ages_.percentile_ns(kP50)) / kNsPerUs);
+  s.latency_p99_us(static_cast<double>(ages_.percentile_ns(kP99)) / kNsPerUs);
+  s.latency_p999_us(static_cast<double>(ages_.percentile_ns(kP999)) / kNsPerUs);
+  s.latency_max_us(static_cast<double>(ages_.max_ns()) / kNsPerUs);
+  return s;
+}
+
+std::string describe(const msg::TimingStats& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s @ %s: %llu received, %llu on time, %llu late, %llu too late, %llu lost, "
+                "%llu duplicate; watchdog misses %llu, DDS deadline misses %llu, liveliness "
+                "lost %llu, overruns %llu; age p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max "
+                "%.1f us",
+                s.topic().c_str(), s.service().c_str(),
+                static_cast<unsigned long long>(s.received()),
+                static_cast<unsigned long long>(s.on_time()),
+                static_cast<unsigned long long>(s.late()),
+                static_cast<unsigned long long>(s.too_late()),
+                static_cast<unsigned long long>(s.lost()),
+                static_cast<unsigned long long>(s.duplicate()),
+                static_cast<unsigned long long>(s.watchdog_misses()),
+                static_cast<unsigned long long>(s.deadline_misses()),
+                static_cast<unsigned long long>(s.liveliness_lost()),
+                static_cast<unsigned long long>(s.overruns()), s.latency_p50_us(),
+                s.latency_p99_us(), s.latency_p999_us(), s.latency_max_us());
+  return line;
+}
+
+}  // namespace ehs::services

@@ -1,0 +1,47 @@
+#pragma once
+// Conversions between the core structs (plant_sim/, controller/) and the DDS
+// topic types of idl/ehs_topics.idl. The only place where the two meet, so the
+// core never sees Fast DDS and the loop logic sees only core structs.
+// Links fastcdr (the generated types), not the DDS library.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "controller/control_output.h"
+#include "controller/filtered_state.h"
+#include "controller/reference_sample.h"
+#include "idl/ehs_topics.h"
+#include "plant_sim/sensor_sample.h"
+
+namespace ehs::services {
+
+// The stamp of a message that answers `upstream`: same sample, new publish time.
+msg::SampleStamp answer_stamp(const msg::SampleStamp& upstream, std::int64_t publish_ns);
+
+// Sensor sample k, published at publish_ns (which is also its origin time).
+msg::SensorSample to_msg(const plant::SensorSample& s, std::int64_t publish_ns);
+plant::SensorSample from_msg(const msg::SensorSample& m);
+
+msg::FilteredState to_msg(const control::FilteredState& f, const msg::SampleStamp& stamp);
+control::FilteredState from_msg(const msg::FilteredState& m);
+
+msg::ValveRequest to_msg(const control::ControlOutput& out, const control::ReferenceSample& ref,
+                         msg::ControlLawId law, const msg::SampleStamp& stamp);
+control::ControlOutput from_msg(const msg::ValveRequest& m);
+
+// What the supervisor sends the valve (no core struct: the command is the message).
+msg::ValveCommand make_command(double u_ma, double requested_u_ma, msg::CommandSource source,
+                               const msg::SampleStamp& stamp);
+
+// NaN or Inf anywhere in a loop sample: it is rejected, counted and treated as missing.
+bool is_finite(const msg::SensorSample& m);
+bool is_finite(const msg::FilteredState& m);
+bool is_finite(const msg::ValveRequest& m);
+bool is_finite(const msg::ValveCommand& m);
+
+// "pid" | "drc" | "narc" (the names of controller/control_law_factory.h).
+std::optional<msg::ControlLawId> law_id(std::string_view name);
+std::string_view law_name(msg::ControlLawId id);
+
+}  // namespace ehs::services

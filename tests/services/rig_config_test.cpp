@@ -1,0 +1,93 @@
+#include "services/app/rig_config.h"
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+
+namespace ehs::services {
+namespace {
+
+// Writes `text` to a temporary file and returns its path.
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// Loads and expects a ConfigError whose message names all of `parts`.
+void expect_error(const std::string& text, std::initializer_list<const char*> parts) {
+  const std::string path = write_temp("rig_config_test.pbtxt", text);
+  try {
+    load_rig_config(path);
+    FAIL() << "accepted:\n" << text;
+  } catch (const config::ConfigError& e) {
+    const std::string what = e.what();
+    for (const char* p : parts) EXPECT_NE(what.find(p), std::string::npos) << what << " lacks " << p;
+  }
+}
+
+TEST(RigConfig, DefaultsRunAndShippedFilesLoad) {
+  const config::RigConfig empty = load_rig_config(write_temp("empty.pbtxt", ""));
+  EXPECT_EQ(empty.clock(), config::RigConfig::LOCKSTEP);
+  EXPECT_EQ(empty.transport(), config::RigConfig::SHARED_MEMORY);
+  EXPECT_EQ(empty.discovery().mode(), config::RigDiscovery::MULTICAST);
+  EXPECT_EQ(empty.timing().participant_lease_s(), 1.0);
+  for (const char* f : {"rig/lockstep.pbtxt", "rig/realtime.pbtxt", "rig/realtime_udp.pbtxt",
+                        "rig/lockstep_discovery_server.pbtxt"}) {
+    EXPECT_NO_THROW(load_rig_config(f)) << f;
+  }
+  EXPECT_EQ(load_rig_config("rig/realtime.pbtxt").clock(), config::RigConfig::REAL_TIME);
+  EXPECT_EQ(load_rig_config("rig/lockstep_discovery_server.pbtxt").discovery().mode(),
+            config::RigDiscovery::SERVER);
+}
+
+TEST(RigConfig, DoubleRangeNamesFileLineFieldAndValue) {
+  expect_error("clock: REAL_TIME\ntiming {\n  liveliness_lease_s: 0.0001\n}\n",
+               {"rig_config_test.pbtxt", ":3", "timing.liveliness_lease_s", "0.0001", "minimum"});
+}
+
+TEST(RigConfig, IntegerRangeIsChecked) {
+  expect_error("domain_id: 250\n", {"rig_config_test.pbtxt", ":1", "domain_id", "250", "maximum"});
+  expect_error("discovery {\n  server_port: 0\n}\n",
+               {":2", "discovery.server_port", "minimum"});
+}
+
+TEST(RigConfig, UnknownFieldAndBadEnumAreRefused) {
+  expect_error("clok: LOCKSTEP\n", {"rig_config_test.pbtxt", "clok"});
+  expect_error("clock: SOMETIMES\n", {"SOMETIMES"});
+}
+
+TEST(RigConfig, CrossFieldRules) {
+  expect_error("timing { late_threshold_s: 0.002 too_late_threshold_s: 0.001 }\n",
+               {"timing.too_late_threshold_s", "late_threshold_s"});
+  expect_error("timing { liveliness_lease_s: 0.05 liveliness_announcement_s: 0.05 }\n",
+               {"timing.liveliness_announcement_s"});
+  expect_error("timing { participant_lease_s: 1 participant_announcement_s: 2 }\n",
+               {"timing.participant_announcement_s"});
+  expect_error("discovery {\n  mode: SERVER\n  server_address: \"localhost:11811\"\n}\n",
+               {":3", "discovery.server_address", "localhost:11811", "IPv4"});
+}
+
+TEST(RigConfig, ConsistencyWithTheScenario) {
+  config::RigConfig rig;
+  config::Scenario scenario;
+  EXPECT_NO_THROW(check_rig_against_scenario(rig, scenario, "x"));
+  rig.mutable_timing()->set_watchdog_period_s(0.0005);
+  EXPECT_THROW(check_rig_against_scenario(rig, scenario, "x"), config::ConfigError);
+}
+
+TEST(RigConfig, MissingFileIsAConfigError) {
+  EXPECT_THROW(load_rig_config("/nonexistent/rig.pbtxt"), config::ConfigError);
+}
+
+TEST(RigConfig, SecondsToNanoseconds) {
+  EXPECT_EQ(to_ns(0.001), 1'000'000);
+  EXPECT_EQ(to_ns(1.5e-6), 1500);
+}
+
+}  // namespace
+}  // namespace ehs::services
