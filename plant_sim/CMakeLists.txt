@@ -1,0 +1,18 @@
+# The true plant: cylinder, valve, friction, load, sensors, open-loop driver.
+# Middleware-free by design: this target must never link Fast DDS.
+add_library(ehs_plant_sim STATIC
+  plant_parameters.cpp
+  load_force.cpp
+  hydraulic_plant.cpp
+  sensor_model.cpp
+  open_loop.cpp
+)
+target_include_directories(ehs_plant_sim PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(ehs_plant_sim PUBLIC ehs_config ehs_proto PRIVATE ehs_warnings)
+# sqrt never sees a negative argument here (cylinder_model.h), so the errno
+# path it would otherwise check after every call is dead weight.
+target_compile_options(ehs_plant_sim PRIVATE -fno-math-errno)
+
+# Step-halving study of the integrator sub-step (docs/plant-model.md).
+add_executable(plant_step_halving step_halving_main.cpp)
+target_link_libraries(plant_step_halving PRIVATE ehs_plant_sim ehs_warnings)

@@ -1,0 +1,114 @@
+#pragma once
+// State derivative of the true plant (model doc section 1), a pure function:
+//
+//   x1' = x2
+//   x2' = (A1*p1 - A2*p2 - fL - Ff(x2)) / m                                 (1)
+//   p1' = be/(V01 + A1*x1) * ( Q1 - A1*x2 - Ct*(p1 - p2))                     (2)
+//   p2' = be/(V02 - A2*x1) * (-Q2 + A2*x2 + Ct*(p1 - p2))
+//   Q1  = g*xv*[s(xv)*sqrt(Ps - p1) + s(-xv)*sqrt(p1 - Pr)]  = g*xv*R1        (3)
+//   Q2  = g*xv*[s(xv)*sqrt(p2 - Pr) + s(-xv)*sqrt(Ps - p2)]  = g*xv*R2
+//   xv'' = wn^2*(u - xv) - 2*zeta*wn*xv'        (valve lag; off: xv = u)
+//
+// with the friction Ff of friction.h, s(v) = 1 for v >= 0 else 0, and the
+// spool xv in mA equivalent.
+//
+// Physical limits, as the derivative sees them (HydraulicPlant also clamps
+// the state after every sub-step; docs/plant-model.md):
+// - Pressures: the square-root arguments use p clamped to [Pr, Ps], so they are
+//   never negative; at a bound, a pressure rate that would push further out is
+//   set to 0 (the relief valve / cavitation holds it there).
+// - End stops at +-x_max: a velocity into the stop is treated as 0 (the stop
+//   is inelastic) and so is an acceleration into it when the piston rests
+//   there (the stop supplies the reaction force). The volumes use x1 clamped
+//   to the stroke, so they stay positive in RK4's intermediate stages.
+//
+// Away from the limits this is exactly eq. (1)-(3); reduced_g_xb3_rate()
+// gives the left side g(x)*xb3' of the reduced form (4) from it.
+
+#include <algorithm>
+#include <cmath>
+
+#include "plant_sim/plant_parameters.h"
+#include "plant_sim/plant_state.h"
+
+namespace ehs::plant {
+
+// The bracketed square roots of eq. (3) for an opening xv (mA equivalent).
+struct ValveRoots {
+  double r1 = 0.0;  // sqrt(Pa)
+  double r2 = 0.0;  // sqrt(Pa)
+};
+
+namespace detail {
+// p1, p2 already in [Pr, Ps]. s(xv) picks the metering edges: supply->1 and
+// 2->return when extending, supply->2 and 1->return when retracting.
+inline ValveRoots roots_in_range(const PlantParameters& p, double p1, double p2, double xv) {
+  if (xv >= 0.0) return {std::sqrt(p.ps - p1), std::sqrt(p2 - p.pr)};
+  return {std::sqrt(p1 - p.pr), std::sqrt(p.ps - p2)};
+}
+}  // namespace detail
+
+// Pressures outside [Pr, Ps] are clamped first, so no argument is negative.
+inline ValveRoots valve_roots(const PlantParameters& p, double p1, double p2, double xv) {
+  return detail::roots_in_range(p, std::clamp(p1, p.pr, p.ps), std::clamp(p2, p.pr, p.ps), xv);
+}
+
+// The valve opening the flows see: the spool state with the lag, else u itself.
+inline double valve_opening(const PlantParameters& p, const PlantState& s, double u_ma) {
+  return p.valve_lag ? s.spool_ma : u_ma;
+}
+
+// Full derivative at state s, valve current u (mA) and load force fL (N).
+inline PlantDerivative derivatives(const PlantParameters& p, const PlantState& s, double u_ma,
+                                   double fl_n) {
+  const double xv = valve_opening(p, s, u_ma);
+  const double p1 = std::clamp(s.p1, p.pr, p.ps);
+  const double p2 = std::clamp(s.p2, p.pr, p.ps);
+  const ValveRoots r = detail::roots_in_range(p, p1, p2, xv);
+  const double q1 = p.g * xv * r.r1;
+  const double q2 = p.g * xv * r.r2;
+
+  const bool at_top = s.x1 >= p.x_max;
+  const bool at_bottom = s.x1 <= -p.x_max;
+  double v = s.x2;
+  if ((at_top && v > 0.0) || (at_bottom && v < 0.0)) v = 0.0;
+  double acc = (p.a1 * p1 - p.a2 * p2 - fl_n - p.friction.force(v)) * p.inv_mass;
+  if ((at_top && v == 0.0 && acc > 0.0) || (at_bottom && v == 0.0 && acc < 0.0)) acc = 0.0;
+
+  const double x1 = std::clamp(s.x1, -p.x_max, p.x_max);
+  const double leak = p.ct * (p1 - p2);
+  double dp1 = p.beta_e / (p.v01 + p.a1 * x1) * (q1 - p.a1 * v - leak);
+  double dp2 = p.beta_e / (p.v02 - p.a2 * x1) * (-q2 + p.a2 * v + leak);
+  if ((p1 >= p.ps && dp1 > 0.0) || (p1 <= p.pr && dp1 < 0.0)) dp1 = 0.0;
+  if ((p2 >= p.ps && dp2 > 0.0) || (p2 <= p.pr && dp2 < 0.0)) dp2 = 0.0;
+
+  PlantDerivative d;
+  d.x1 = v;
+  d.x2 = acc;
+  d.p1 = dp1;
+  d.p2 = dp2;
+  if (p.valve_lag) {
+    d.spool_ma = s.spool_rate_ma_per_s;
+    d.spool_rate = p.wn2 * (u_ma - s.spool_ma) - p.two_zeta_wn * s.spool_rate_ma_per_s;
+  }
+  return d;
+}
+
+// xb3 = (A1*p1 - A2*p2)/m, the acceleration the chamber pressures produce (eq. 4).
+inline double xb3(const PlantParameters& p, const PlantState& s) {
+  return (p.a1 * s.p1 - p.a2 * s.p2) * p.inv_mass;
+}
+
+// g(x) = (V01 + A1*x1)*(V02 - A2*x1) of eq. (4), m^6.
+inline double reduced_g(const PlantParameters& p, double x1) {
+  return (p.v01 + p.a1 * x1) * (p.v02 - p.a2 * x1);
+}
+
+// g(x)*xb3' from the full derivative d at s: the left side of eq. (4), which
+// equals h1(x)*xv + h2(x) wherever the limits are inactive. m^6/s^3.
+inline double reduced_g_xb3_rate(const PlantParameters& p, const PlantState& s,
+                                 const PlantDerivative& d) {
+  return reduced_g(p, s.x1) * (p.a1 * d.p1 - p.a2 * d.p2) * p.inv_mass;
+}
+
+}  // namespace ehs::plant

@@ -1,0 +1,186 @@
+#include "plant_sim/hydraulic_plant.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "plant_sim/cylinder_model.h"
+
+namespace ehs::plant {
+namespace {
+
+// Largest |lambda|*h allowed on the friction mode (rate (b + Fc/v_s)/m). RK4
+// is stable up to 2.78 on the real axis; 1 keeps its local error small too.
+constexpr double kMaxFrictionStepRatio = 1.0;
+
+// A remainder of dt this small relative to h is rounding, not a sub-step.
+constexpr double kSubstepCountTolerance = 1e-9;
+
+// Bisections locating a spool zero crossing inside a sub-step: 2^-30 of h
+// leaves a kink too short to matter.
+constexpr int kCrossingBisections = 30;
+
+double effective_substep(const PlantParameters& p) {
+  double h = p.substep_s;
+  const double friction_rate = p.friction.max_slope() * p.inv_mass;
+  if (friction_rate > 0.0) h = std::min(h, kMaxFrictionStepRatio / friction_rate);
+  return h;
+}
+
+PlantState add_scaled(const PlantState& s, const PlantDerivative& d, double h) {
+  PlantState r;
+  r.x1 = s.x1 + h * d.x1;
+  r.x2 = s.x2 + h * d.x2;
+  r.p1 = s.p1 + h * d.p1;
+  r.p2 = s.p2 + h * d.p2;
+  r.spool_ma = s.spool_ma + h * d.spool_ma;
+  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s + h * d.spool_rate;
+  return r;
+}
+
+// Time in (0, h) where the spool passes zero between states a and b, from the
+// cubic Hermite interpolant of its values and rates (accurate to O(h^4)),
+// found by bisection (the signs at the ends differ).
+double spool_zero_crossing(const PlantState& a, const PlantState& b, double h) {
+  const double x0 = a.spool_ma;
+  const double x1 = b.spool_ma;
+  const double m0 = h * a.spool_rate_ma_per_s;
+  const double m1 = h * b.spool_rate_ma_per_s;
+  const auto at = [&](double s) {
+    const double s2 = s * s;
+    const double s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * x1 +
+           (s3 - s2) * m1;
+  };
+  double lo = 0.0;
+  double hi = 1.0;
+  const bool lo_nonneg = x0 >= 0.0;
+  for (int i = 0; i < kCrossingBisections; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if ((at(mid) >= 0.0) == lo_nonneg) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi) * h;
+}
+
+}  // namespace
+
+HydraulicPlant::HydraulicPlant(const config::PlantParams& params, const config::LoadProfile& load)
+    : params_(PlantParameters::from_config(params)),
+      load_(load),
+      h_(effective_substep(params_)),
+      state_(params_.initial) {}
+
+void HydraulicPlant::reset() {
+  state_ = params_.initial;
+  t_ = 0.0;
+  t_compensation_ = 0.0;
+}
+
+double HydraulicPlant::true_xb3() const { return xb3(params_, state_); }
+
+void HydraulicPlant::step(double u_ma, double dt_s) {
+  if (!(dt_s > 0.0)) throw std::invalid_argument("HydraulicPlant::step: dt must be > 0");
+  if (!params_.valve_lag) {
+    // Without the lag the spool fields report the opening the flows see.
+    state_.spool_ma = u_ma;
+    state_.spool_rate_ma_per_s = 0.0;
+  }
+  // Break the interval at load steps so no RK4 sub-step straddles a jump of fL
+  // (that would cost the method its order: an O(h) error per step).
+  double t = t_;
+  double left = dt_s;
+  for (;;) {
+    const double t_break = load_.next_step_after(t);
+    if (!(t_break - t < left)) break;
+    integrate(u_ma, t, t_break - t);
+    left -= t_break - t;
+    t = t_break;
+  }
+  integrate(u_ma, t, left);
+  advance_clock(dt_s);
+}
+
+void HydraulicPlant::advance_clock(double dt_s) {
+  // Compensated (Kahan) sum, so k steps of T land on k*T to the last bit and a
+  // load step at a sample instant is not missed by a rounding error.
+  const double y = dt_s - t_compensation_;
+  const double t_new = t_ + y;
+  t_compensation_ = (t_new - t_) - y;
+  t_ = t_new;
+}
+
+void HydraulicPlant::integrate(double u_ma, double t0, double span) {
+  const double n_real = std::ceil(span / h_ - kSubstepCountTolerance);
+  const int n = std::max(1, static_cast<int>(n_real));
+  const double last = span - (n - 1) * h_;
+  // No step of fL lies inside (t0, t0 + span): its stepped part is constant here.
+  const double f_steps = load_.steps_at(t0);
+  double f_smooth = load_.smooth_at(t0);
+  for (int i = 0; i < n; ++i) {
+    f_smooth = rk4_substep(u_ma, t0 + i * h_, i + 1 < n ? h_ : last, f_steps, f_smooth);
+  }
+}
+
+PlantState HydraulicPlant::rk4(const PlantState& s, double u_ma, double t, double h,
+                               double f_steps, double f_smooth0, double* f_smooth1) const {
+  const double half = 0.5 * h;
+  const bool sines = load_.has_sines();
+  const double f_smooth_mid = sines ? load_.smooth_at(t + half) : 0.0;
+  *f_smooth1 = sines ? load_.smooth_at(t + h) : 0.0;
+  const double f0 = f_steps + f_smooth0;
+  const double fm = f_steps + f_smooth_mid;
+  const double f1 = f_steps + *f_smooth1;
+
+  const PlantDerivative k1 = derivatives(params_, s, u_ma, f0);
+  const PlantDerivative k2 = derivatives(params_, add_scaled(s, k1, half), u_ma, fm);
+  const PlantDerivative k3 = derivatives(params_, add_scaled(s, k2, half), u_ma, fm);
+  const PlantDerivative k4 = derivatives(params_, add_scaled(s, k3, h), u_ma, f1);
+
+  const double w = h / 6.0;
+  PlantState r;
+  r.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1) + k4.x1);
+  r.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2) + k4.x2);
+  r.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1) + k4.p1);
+  r.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2) + k4.p2);
+  r.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma) + k4.spool_ma);
+  r.spool_rate_ma_per_s =
+      s.spool_rate_ma_per_s + w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
+  enforce_limits(&r);
+  return r;
+}
+
+double HydraulicPlant::rk4_substep(double u_ma, double t, double h, double f_steps,
+                                   double f_smooth0) {
+  double f_smooth1 = 0.0;
+  PlantState next = rk4(state_, u_ma, t, h, f_steps, f_smooth0, &f_smooth1);
+  if (params_.valve_lag && (next.spool_ma >= 0.0) != (state_.spool_ma >= 0.0)) {
+    // The spool crossed zero, where the slope of the flows in xv jumps (the
+    // index function of eq. 3 switches edges). RK4 across that kink loses
+    // its order, so the sub-step is split at the crossing.
+    const double tau = spool_zero_crossing(state_, next, h);
+    double f_smooth_tau = 0.0;
+    const PlantState mid = rk4(state_, u_ma, t, tau, f_steps, f_smooth0, &f_smooth_tau);
+    next = rk4(mid, u_ma, t + tau, h - tau, f_steps, f_smooth_tau, &f_smooth1);
+  }
+  state_ = next;
+  return f_smooth1;
+}
+
+void HydraulicPlant::enforce_limits(PlantState* s) const {
+  s->p1 = std::clamp(s->p1, params_.pr, params_.ps);
+  s->p2 = std::clamp(s->p2, params_.pr, params_.ps);
+  // Inelastic end stops: the piston stays at the stop and loses the velocity into it.
+  if (s->x1 >= params_.x_max) {
+    s->x1 = params_.x_max;
+    s->x2 = std::min(s->x2, 0.0);
+  } else if (s->x1 <= -params_.x_max) {
+    s->x1 = -params_.x_max;
+    s->x2 = std::max(s->x2, 0.0);
+  }
+}
+
+}  // namespace ehs::plant

@@ -1,0 +1,72 @@
+#pragma once
+// The true electro-hydraulic plant (model doc section 1): cylinder, servo
+// valve with its lag, friction and load, integrated with classical RK4 in
+// fixed sub-steps under a zero-order hold of the valve current u.
+//
+//   step(u, dt): n = ceil(dt/h) sub-steps of h = effective_substep_s(), the
+//   last one shortened so they sum to exactly dt (the interval is first split
+//   at any load step inside it, so no sub-step straddles a jump of fL); after
+//   each sub-step the
+//   pressures are clamped to [Pr, Ps] and the position to +-stroke/2, with a
+//   velocity into the stop set to 0 (inelastic stop). cylinder_model.h holds
+//   the derivative and how it behaves at those limits.
+//
+// Inputs: u (mA), dt (s). Outputs: state(), time(), load_force_n(), true_xb3().
+// Time is an argument: the plant's clock advances only through step().
+
+#include "idl/ehs_config.pb.h"
+#include "plant_sim/load_force.h"
+#include "plant_sim/plant_parameters.h"
+#include "plant_sim/plant_state.h"
+
+namespace ehs::plant {
+
+class HydraulicPlant {
+ public:
+  // Throws std::invalid_argument on parameters that describe no cylinder
+  // (PlantParameters::from_config).
+  HydraulicPlant(const config::PlantParams& params, const config::LoadProfile& load);
+
+  // Back to the initial condition at t = 0.
+  void reset();
+
+  // Advances by dt_s (> 0) holding u_ma constant.
+  void step(double u_ma, double dt_s);
+
+  const PlantState& state() const { return state_; }
+  double time() const { return t_; }
+
+  // fL at the current time, N (positive opposes extension).
+  double load_force_n() const { return load_.at(t_); }
+
+  // (A1*p1 - A2*p2)/m of the true plant, m/s^2 (telemetry; eq. 4).
+  double true_xb3() const;
+
+  const PlantParameters& parameters() const { return params_; }
+
+  // The sub-step actually used: the configured one, or less when friction
+  // makes the ODE stiffer than RK4 can follow at that step (friction.h).
+  double effective_substep_s() const { return h_; }
+
+ private:
+  // Sub-steps over [t0, t0 + span], an interval free of load steps.
+  void integrate(double u_ma, double t0, double span);
+  // One sub-step of state_ from t of length h, split where the spool crosses
+  // zero; fL = f_steps + sines, whose value at t is f_smooth0. Returns the
+  // sines' value at t + h.
+  double rk4_substep(double u_ma, double t, double h, double f_steps, double f_smooth0);
+  // One classical RK4 step from s, followed by enforce_limits.
+  PlantState rk4(const PlantState& s, double u_ma, double t, double h, double f_steps,
+                 double f_smooth0, double* f_smooth1) const;
+  void advance_clock(double dt_s);
+  void enforce_limits(PlantState* s) const;
+
+  PlantParameters params_;
+  LoadForce load_;
+  double h_;
+  PlantState state_;
+  double t_ = 0.0;
+  double t_compensation_ = 0.0;  // Kahan remainder of t_
+};
+
+}  // namespace ehs::plant
