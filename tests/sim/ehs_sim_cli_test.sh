@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# ehs-sim through its real command line: outputs, exit codes, error messages.
+set -u
+sim="$1"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+
+"$sim" --help >"$tmp/help" 2>&1
+check "help lists the subcommands" "grep -q table1 '$tmp/help' && grep -q open-loop '$tmp/help'"
+
+"$sim" table1 --json >"$tmp/t1.json"; rc=$?
+check "table1 --json exits 0" "[ $rc -eq 0 ]"
+check "table1 has 18 cases" "[ \$(grep -c '\"law\"' '$tmp/t1.json') -eq 18 ]"
+"$sim" table1 >"$tmp/t1.txt"
+check "table1 prints the paper column" "grep -q 'paper M / mu / phi' '$tmp/t1.txt'"
+
+"$sim" run --scenario condition2_sudden_load.pbtxt --controller narc --noise --out "$tmp/a.csv" >/dev/null
+"$sim" run --scenario condition2_sudden_load.pbtxt --controller narc --noise --out "$tmp/b.csv" >/dev/null
+check "run writes 20000 samples + header" "[ \$(wc -l < '$tmp/a.csv') -eq 20001 ]"
+check "trace header names the columns" "head -1 '$tmp/a.csv' | grep -q '^t,xd,x1,x2,p1,p2,u,'"
+check "same config + seed => identical trace" "cmp -s '$tmp/a.csv' '$tmp/b.csv'"
+
+printf 'name: "bad"\nplant {\n  load_mass_kg: -3\n}\n' >"$tmp/bad.pbtxt"
+"$sim" run --scenario "$tmp/bad.pbtxt" --controller narc --out "$tmp/c.csv" 2>"$tmp/err"; rc=$?
+check "out-of-range value exits 2" "[ $rc -eq 2 ]"
+check "error names file:line, field and value" "grep -q 'bad.pbtxt:3' '$tmp/err' && grep -q 'plant.load_mass_kg' '$tmp/err' && grep -q -- '-3' '$tmp/err'"
+
+printf 'plant { mass: 3 }\n' >"$tmp/typo.pbtxt"
+"$sim" run --scenario "$tmp/typo.pbtxt" --out "$tmp/c.csv" 2>"$tmp/err"; rc=$?
+check "unknown field exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'mass' '$tmp/err' && grep -q 'typo.pbtxt:1' '$tmp/err'"
+
+"$sim" run --controller lqr --out "$tmp/c.csv" 2>"$tmp/err"; rc=$?
+check "unknown law exits 2 with the known ones" "[ $rc -eq 2 ] && grep -q 'pid, drc, narc' '$tmp/err'"
+
+"$sim" run --scenario /nonexistent.pbtxt --out "$tmp/c.csv" 2>"$tmp/err"; rc=$?
+check "missing file exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'nonexistent.pbtxt' '$tmp/err'"
+
+printf 't,u\n0,0\n0.5,2\n1.0,-2\n' >"$tmp/u.csv"
+"$sim" open-loop --input "$tmp/u.csv" --out "$tmp/ol.csv"; rc=$?
+check "open-loop runs" "[ $rc -eq 0 ] && [ \$(wc -l < '$tmp/ol.csv') -gt 100 ]"
+printf 't,u\n0,0\n0.5,abc\n' >"$tmp/badu.csv"
+"$sim" open-loop --input "$tmp/badu.csv" --out "$tmp/ol.csv" 2>"$tmp/err"; rc=$?
+check "bad valve CSV fails naming file and line" "[ $rc -ne 0 ] && grep -q 'badu.csv:3' '$tmp/err'"
+
+[ $fail -eq 0 ] && echo "all ehs-sim CLI checks passed"
+exit $fail
