@@ -14,9 +14,10 @@
 //
 // Physical limits, as the derivative sees them (HydraulicPlant also clamps
 // the state after every sub-step; docs/plant-model.md):
-// - Pressures: the square-root arguments use p clamped to [Pr, Ps], so they are
-//   never negative; at a bound, a pressure rate that would push further out is
-//   set to 0 (the relief valve / cavitation holds it there).
+// - Pressures: a negative square-root argument counts as 0 (so a pressure past
+//   its bound gives no flow through that edge); the forces and leakage use p
+//   clamped to [Pr, Ps]; at a bound, a pressure rate that would push further
+//   out is set to 0 (the relief valve / cavitation holds it there).
 // - End stops at +-x_max: a velocity into the stop is treated as 0 (the stop
 //   is inelastic) and so is an acceleration into it when the piston rests
 //   there (the stop supplies the reaction force). The volumes use x1 clamped
@@ -39,18 +40,13 @@ struct ValveRoots {
   double r2 = 0.0;  // sqrt(Pa)
 };
 
-namespace detail {
-// p1, p2 already in [Pr, Ps]. s(xv) picks the metering edges: supply->1 and
-// 2->return when extending, supply->2 and 1->return when retracting.
-inline ValveRoots roots_in_range(const PlantParameters& p, double p1, double p2, double xv) {
-  if (xv >= 0.0) return {std::sqrt(p.ps - p1), std::sqrt(p2 - p.pr)};
-  return {std::sqrt(p1 - p.pr), std::sqrt(p.ps - p2)};
-}
-}  // namespace detail
-
-// Pressures outside [Pr, Ps] are clamped first, so no argument is negative.
+// Any pressures: a negative argument (a pressure past its bound, as RK4's
+// intermediate stages can produce) counts as 0. s(xv) picks the metering
+// edges: supply->1 and 2->return when extending, supply->2 and 1->return when
+// retracting.
 inline ValveRoots valve_roots(const PlantParameters& p, double p1, double p2, double xv) {
-  return detail::roots_in_range(p, std::clamp(p1, p.pr, p.ps), std::clamp(p2, p.pr, p.ps), xv);
+  if (xv >= 0.0) return {std::sqrt(std::max(p.ps - p1, 0.0)), std::sqrt(std::max(p2 - p.pr, 0.0))};
+  return {std::sqrt(std::max(p1 - p.pr, 0.0)), std::sqrt(std::max(p.ps - p2, 0.0))};
 }
 
 // The valve opening the flows see: the spool state with the lag, else u itself.
@@ -62,9 +58,11 @@ inline double valve_opening(const PlantParameters& p, const PlantState& s, doubl
 inline PlantDerivative derivatives(const PlantParameters& p, const PlantState& s, double u_ma,
                                    double fl_n) {
   const double xv = valve_opening(p, s, u_ma);
+  // The roots straight from the state (not from the clamped copies below):
+  // one operation less on the critical path of every RK4 stage.
+  const ValveRoots r = valve_roots(p, s.p1, s.p2, xv);
   const double p1 = std::clamp(s.p1, p.pr, p.ps);
   const double p2 = std::clamp(s.p2, p.pr, p.ps);
-  const ValveRoots r = detail::roots_in_range(p, p1, p2, xv);
   const double q1 = p.g * xv * r.r1;
   const double q2 = p.g * xv * r.r2;
 
