@@ -45,10 +45,13 @@ COPY --from=build /opt/ehs /opt/ehs
 RUN missing="$(ldd /opt/ehs/bin/* /usr/local/bin/fast-discovery-server | grep 'not found' || true)"; \
     if [ -n "$missing" ]; then echo "missing runtime libraries:"; echo "$missing"; exit 1; fi
 
-# Fixed ids so volumes written by the rig have a known owner on every host.
+# Fixed ids so files the rig writes have a known owner on every host. A named
+# volume mounted on recordings/ starts owned by ehs (Docker copies the owner of
+# the mount point), so the recorder can write to it without root.
 RUN groupadd --gid 10001 ehs \
  && useradd --uid 10001 --gid 10001 --no-log-init --create-home --home-dir /var/lib/ehs \
-      --shell /usr/sbin/nologin ehs
+      --shell /usr/sbin/nologin ehs \
+ && install -d -o ehs -g ehs /var/lib/ehs/recordings
 ENV PATH=/opt/ehs/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
     EHS_CONFIG_DIR=/opt/ehs/share/ehs/configs
 USER ehs

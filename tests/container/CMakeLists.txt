@@ -1,0 +1,31 @@
+# Containerised tests (docs/containers.md): run whenever a Docker engine is
+# reachable, reported as skipped (exit 77, "SKIPPED: why") when it is not.
+# `ctest -LE container` leaves them out; EHS_CONTAINER_TESTS=0 skips them.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+set(EHS_CONTAINER_TEST ${CMAKE_CURRENT_SOURCE_DIR}/container_test.py)
+set(EHS_CONTAINER_IMAGE "ehs-rig:ctest" CACHE STRING "Image tag the container tests build")
+
+# The image must ship every rig program this build makes.
+set(expect)
+foreach(prog ehs-sim ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor ehs-recorder ehsctl)
+  if(TARGET ${prog})
+    list(APPEND expect --expect ${prog})
+  endif()
+endforeach()
+
+add_test(NAME container.image
+  COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} image
+    --source-dir ${CMAKE_SOURCE_DIR} --image ${EHS_CONTAINER_IMAGE}
+    --log-dir ${CMAKE_CURRENT_BINARY_DIR} ${expect})
+add_test(NAME container.compose_config
+  COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} compose-config
+    --source-dir ${CMAKE_SOURCE_DIR})
+
+# A first image build takes minutes (base image, packages, full compile); the
+# script bounds each step below the ctest timeout so its teardown still runs.
+# One Docker engine: the container tests never run concurrently.
+set_tests_properties(container.image PROPERTIES TIMEOUT 2400)
+set_tests_properties(container.compose_config PROPERTIES TIMEOUT 120)
+set_tests_properties(container.image container.compose_config PROPERTIES
+  LABELS container SKIP_RETURN_CODE 77 RESOURCE_LOCK docker_engine)
