@@ -40,3 +40,13 @@ add_library(ehs_rig_base STATIC
   app/rig_config.cpp)
 target_include_directories(ehs_rig_base PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto PRIVATE ehs_warnings)
+
+# --- No DDS: the loop logic of each process over the pub/sub interface.
+add_library(ehs_rig_nodes STATIC
+  nodes/loop_settings.cpp
+  nodes/plant_node.cpp
+  nodes/filter_node.cpp
+  nodes/controller_node.cpp
+  nodes/supervisor_node.cpp)
+target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_controller
+  PRIVATE ehs_warnings)

@@ -28,7 +28,7 @@ Arrival TimingClassifier::classify(std::uint64_t seq, std::int64_t origin_ns,
   } else if (any_ && seq < newest_) {
     // Counted lost when the newer one came; it did arrive after all, uselessly.
     if (counts_.lost > 0) --counts_.lost;
-    verdict = Arrival::kTooLate;
+    verdict = Arrival::kStale;
   } else {
     // The first sample after start-up is no gap: a late joiner starts anywhere.
     if (any_) counts_.lost += seq - newest_ - 1;
@@ -39,7 +39,8 @@ Arrival TimingClassifier::classify(std::uint64_t seq, std::int64_t origin_ns,
   switch (verdict) {
     case Arrival::kOnTime: ++counts_.on_time; break;
     case Arrival::kLate: ++counts_.late; break;
-    case Arrival::kTooLate: ++counts_.too_late; break;
+    case Arrival::kTooLate:
+    case Arrival::kStale: ++counts_.too_late; break;
     case Arrival::kDuplicate: ++counts_.duplicate; break;
   }
   return verdict;
@@ -51,6 +52,7 @@ const char* to_string(Arrival a) {
     case Arrival::kLate: return "late";
     case Arrival::kTooLate: return "too late";
     case Arrival::kDuplicate: return "duplicate";
+    case Arrival::kStale: return "stale";
   }
   return "?";
 }

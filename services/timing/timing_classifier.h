@@ -9,8 +9,9 @@
 //   age > too            too late  (the plant has moved on; the supervisor and
 //                                   the plant drop it)
 // A jump in seq counts the skipped numbers as lost; a repeat of the newest seq
-// is a duplicate (lockstep re-send); an older seq is too late and no longer
-// lost. Pure: times are arguments.
+// is a duplicate (lockstep re-send); an older seq is stale: counted too late
+// and no longer lost, and never processed (it would rewind a filter or a law).
+// Pure: times are arguments.
 
 #include <cstdint>
 
@@ -23,7 +24,7 @@ struct TimingThresholds {
   bool ages_judged = true;
 };
 
-enum class Arrival { kOnTime, kLate, kTooLate, kDuplicate };
+enum class Arrival { kOnTime, kLate, kTooLate, kDuplicate, kStale };
 
 struct ArrivalCounts {
   std::uint64_t received = 0;

@@ -42,6 +42,7 @@ msg::TimingStats TopicMonitor::report(const std::string& service, std::int64_t n
   s.deadline_misses(deadline_misses_);
   s.liveliness_lost(liveliness_lost_);
   s.overruns(overruns_);
+  s.rejected(rejected_);
   s.latency_p50_us(static_cast<double>(ages_.percentile_ns(kP50)) / kNsPerUs);
   s.latency_p99_us(static_cast<double>(ages_.percentile_ns(kP99)) / kNsPerUs);
   s.latency_p999_us(static_cast<double>(ages_.percentile_ns(kP999)) / kNsPerUs);
@@ -53,7 +54,7 @@ std::string describe(const msg::TimingStats& s) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "%s @ %s: %llu received, %llu on time, %llu late, %llu too late, %llu lost, "
-                "%llu duplicate; watchdog misses %llu, DDS deadline misses %llu, liveliness "
+                "%llu duplicate, %llu rejected; watchdog misses %llu, DDS deadline misses %llu, liveliness "
                 "lost %llu, overruns %llu; age p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max "
                 "%.1f us",
                 s.topic().c_str(), s.service().c_str(),
@@ -63,6 +64,7 @@ std::string describe(const msg::TimingStats& s) {
                 static_cast<unsigned long long>(s.too_late()),
                 static_cast<unsigned long long>(s.lost()),
                 static_cast<unsigned long long>(s.duplicate()),
+                static_cast<unsigned long long>(s.rejected()),
                 static_cast<unsigned long long>(s.watchdog_misses()),
                 static_cast<unsigned long long>(s.deadline_misses()),
                 static_cast<unsigned long long>(s.liveliness_lost()),

@@ -23,6 +23,8 @@ class TopicMonitor {
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
   void on_liveliness_lost() { ++liveliness_lost_; }
   void add_overruns(std::uint64_t n) { overruns_ += n; }
+  // A sample with NaN/Inf where the service acts on it: rejected, treated as missing.
+  void on_rejected() { ++rejected_; }
 
   const std::string& topic() const { return topic_; }
   const TimingClassifier& classifier() const { return classifier_; }
@@ -39,6 +41,7 @@ class TopicMonitor {
   std::uint64_t deadline_misses_ = 0;
   std::uint64_t liveliness_lost_ = 0;
   std::uint64_t overruns_ = 0;
+  std::uint64_t rejected_ = 0;
 };
 
 // One line for logs: "ehs/valve_command: 10000 received, 9990 on time, ...".

@@ -19,4 +19,11 @@ inline constexpr const char* kServiceState = "ehs/service_state";          // ms
 // Commands: reliable, volatile.
 inline constexpr const char* kModeCommand = "ehs/mode_command";  // msg::ModeCommand
 
+// Service names (TimingStats.service, ServiceState.service, participant names).
+inline constexpr const char* kServicePlant = "ehs-plant";
+inline constexpr const char* kServiceFilter = "ehs-filter";
+inline constexpr const char* kServiceController = "ehs-controller";
+inline constexpr const char* kServiceSupervisor = "ehs-supervisor";
+inline constexpr const char* kServiceLauncher = "ehs-rig";
+
 }  // namespace ehs::services::topics

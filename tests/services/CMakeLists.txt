@@ -6,3 +6,8 @@ ehs_add_test(services_base_test
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
+
+ehs_add_test(services_loop_test
+  SOURCES rig_loop_test.cpp
+  LIBS ehs_rig_nodes ehs_sim_core
+  LABELS unit)

@@ -35,13 +35,13 @@ TEST(TimingClassifier, GapsCountAsLost) {
   EXPECT_EQ(c.newest_seq(), 15u);
 }
 
-TEST(TimingClassifier, RepeatIsDuplicateAndOlderIsTooLateAndNoLongerLost) {
+TEST(TimingClassifier, RepeatIsDuplicateAndOlderIsStaleAndNoLongerLost) {
   TimingClassifier c(real_time());
   c.classify(0, 0, 0);
   c.classify(2, 0, 0);
   EXPECT_EQ(c.counts().lost, 1u);
   EXPECT_EQ(c.classify(2, 0, 0), Arrival::kDuplicate);
-  EXPECT_EQ(c.classify(1, 0, 0), Arrival::kTooLate);
+  EXPECT_EQ(c.classify(1, 0, 0), Arrival::kStale);
   EXPECT_EQ(c.counts().lost, 0u);
   EXPECT_EQ(c.counts().duplicate, 1u);
   EXPECT_EQ(c.counts().too_late, 1u);

@@ -1,0 +1,87 @@
+#include "services/nodes/controller_node.h"
+
+#include <stdexcept>
+
+#include "controller/control_law_factory.h"
+#include "services/topics/conversions.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+namespace {
+
+msg::ControlLawId checked_law_id(std::string_view name) {
+  const auto id = law_id(name);
+  if (!id) {
+    throw std::invalid_argument("unknown control law \"" + std::string(name) +
+                                "\" (expected pid, drc or narc)");
+  }
+  return *id;
+}
+
+}  // namespace
+
+ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSettings& settings,
+                               std::string_view law, Publisher<msg::ValveRequest>& out)
+    : settings_(settings),
+      out_(out),
+      law_(control::make_control_law(law, scenario.controller(), settings.sample_time_s)),
+      law_id_(checked_law_id(law)),
+      reference_(scenario.reference()),
+      monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns) {}
+
+void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!is_finite(m)) {
+    monitor_.on_rejected();
+    return;
+  }
+  const Arrival a = monitor_.on_sample(m.stamp(), now_ns);
+  if (a == Arrival::kStale) return;
+  if (a == Arrival::kDuplicate) {
+    if (last_ && last_->stamp().seq() == m.stamp().seq()) {
+      last_->stamp().publish_time_ns(now_ns);
+      out_.publish(*last_);
+    }
+    return;
+  }
+  const control::FilteredState f = from_msg(m);
+  // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.
+  const control::ReferenceSample r = reference_.at(f.t);
+  const control::ControlOutput u = law_->update(f, r, settings_.sample_time_s);
+  last_ = to_msg(u, r, law_id_, answer_stamp(m.stamp(), now_ns));
+  out_.publish(*last_);
+  if (keep_trace_) trace_.push_back({f.seq, f, r, u});
+}
+
+void ControllerNode::on_filtered_liveliness(bool alive, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!alive) monitor_.on_liveliness_lost();
+}
+
+void ControllerNode::on_filtered_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  monitor_.on_deadline_missed(total);
+}
+
+bool ControllerNode::received_any() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return monitor_.classifier().counts().received > 0;
+}
+
+void ControllerNode::keep_trace(bool on) {
+  std::lock_guard<std::mutex> lock(mu_);
+  keep_trace_ = on;
+  if (on) trace_.reserve(static_cast<std::size_t>(settings_.steps));
+}
+
+std::vector<ControllerTraceRow> ControllerNode::take_trace() {
+  std::lock_guard<std::mutex> lock(mu_);
+  return std::move(trace_);
+}
+
+msg::TimingStats ControllerNode::stats(std::int64_t now_ns, bool final_report) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return monitor_.report(topics::kServiceController, now_ns, final_report);
+}
+
+}  // namespace ehs::services

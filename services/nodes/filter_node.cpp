@@ -1,0 +1,54 @@
+#include "services/nodes/filter_node.h"
+
+#include "services/topics/conversions.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+
+FilterNode::FilterNode(const config::Scenario& scenario, const LoopSettings& settings,
+                       Publisher<msg::FilteredState>& out)
+    : out_(out),
+      filter_(scenario.filter(), settings.sample_time_s),
+      monitor_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {}
+
+void FilterNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!is_finite(m)) {
+    monitor_.on_rejected();
+    return;
+  }
+  const Arrival a = monitor_.on_sample(m.stamp(), now_ns);
+  if (a == Arrival::kStale) return;
+  if (a == Arrival::kDuplicate) {
+    if (last_ && last_->stamp().seq() == m.stamp().seq()) {
+      last_->stamp().publish_time_ns(now_ns);
+      out_.publish(*last_);
+    }
+    return;
+  }
+  const control::FilteredState f = filter_.filter(from_msg(m));
+  last_ = to_msg(f, answer_stamp(m.stamp(), now_ns));
+  out_.publish(*last_);
+}
+
+void FilterNode::on_sensor_liveliness(bool alive, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!alive) monitor_.on_liveliness_lost();
+}
+
+void FilterNode::on_sensor_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  monitor_.on_deadline_missed(total);
+}
+
+bool FilterNode::received_any() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return monitor_.classifier().counts().received > 0;
+}
+
+msg::TimingStats FilterNode::stats(std::int64_t now_ns, bool final_report) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return monitor_.report(topics::kServiceFilter, now_ns, final_report);
+}
+
+}  // namespace ehs::services

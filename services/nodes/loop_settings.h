@@ -1,0 +1,29 @@
+#pragma once
+// The numbers the loop logic needs, taken once from the scenario (sample time,
+// duration) and the rig config (clock, timing), in integer nanoseconds.
+
+#include <cstdint>
+
+#include "idl/ehs_config.pb.h"
+#include "idl/ehs_rig.pb.h"
+#include "services/timing/timing_classifier.h"
+
+namespace ehs::services {
+
+struct LoopSettings {
+  bool lockstep = true;
+  double sample_time_s = 0.0;     // T
+  std::uint64_t steps = 0;        // samples in the scenario: round(duration / T), as ehs-sim
+  std::int64_t period_ns = 0;     // T in ns (real-time tick)
+  TimingThresholds thresholds;    // arrival verdicts (ages judged in real time only)
+  std::int64_t watchdog_ns = 0;
+  std::int64_t resend_ns = 0;     // lockstep re-send of the pending sensor sample
+  std::int64_t stall_ns = 0;      // lockstep supervisor stall timeout
+  std::int64_t startup_ns = 0;
+  std::uint32_t max_missed_requests = 0;
+  std::uint32_t max_held_commands = 0;
+};
+
+LoopSettings make_loop_settings(const config::Scenario& scenario, const config::RigConfig& rig);
+
+}  // namespace ehs::services
