@@ -147,8 +147,8 @@ PlantState HydraulicPlant::rk4(const PlantState& s, double u_ma, double t, doubl
   r.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1) + k4.p1);
   r.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2) + k4.p2);
   r.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma) + k4.spool_ma);
-  r.spool_rate_ma_per_s =
-      s.spool_rate_ma_per_s + w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
+  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s +
+                          w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
   enforce_limits(&r);
   return r;
 }

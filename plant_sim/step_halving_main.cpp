@@ -86,18 +86,12 @@ int main() {
   std::mt19937_64 jitter_rng(2);
   std::normal_distribution<double> normal;
   for (int i = 0; i < 2000; ++i) jitter.push_back(0.3 * normal(jitter_rng));
-  cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag on", true,
-                   [jitter](int k, double t) {
-                     return 3.0 * std::sin(2.0 * kPi * 2.0 * t) + jitter[static_cast<std::size_t>(k)];
-                   },
-                   {}});
-  cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag off", false,
-                   [jitter](int k, double t) {
-                     return 3.0 * std::sin(2.0 * kPi * 2.0 * t) + jitter[static_cast<std::size_t>(k)];
-                   },
-                   {}});
-  // Bang-bang at the full current, a new random sign every 10 ms: drives the
-  // pressures onto their bounds.
+  const auto jittered = [jitter](int k, double t) {
+    return 3.0 * std::sin(2.0 * kPi * 2.0 * t) + jitter[static_cast<std::size_t>(k)];
+  };
+  cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag on", true, jittered, {}});
+  cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag off", false, jittered, {}});
+  // Full-current reversals, a new random sign every 10 ms.
   std::vector<double> signs;
   std::mt19937_64 rng(1);
   for (int i = 0; i < 200; ++i) signs.push_back(rng() % 2 ? 10.0 : -10.0);

@@ -16,7 +16,9 @@ constexpr double kTwoPi = 6.283185307179586;
 
 // A sine-driven valve (mA) keeps the piston moving inside the stroke, with
 // the spool crossing zero, like a tracking run.
-double valve_current(long k) { return 3.0 * std::sin(kTwoPi * 0.5 * kSampleTime * static_cast<double>(k)); }
+double valve_current(long k) {
+  return 3.0 * std::sin(kTwoPi * 0.5 * kSampleTime * static_cast<double>(k));
+}
 
 void run(benchmark::State& state, const ehs::config::PlantParams& params,
          const ehs::config::LoadProfile& load) {
