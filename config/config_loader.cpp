@@ -177,7 +177,10 @@ void apply_gains_preset(const std::string& path, Scenario* scenario) {
   ControllerConfig preset;
   const std::string resolved = resolve_config_path(path);
   load_file(resolved, &preset);
-  scenario->mutable_controller()->MergeFrom(preset);
+  // The preset fills in what the scenario does not set: gains written in the
+  // scenario file itself win.
+  preset.MergeFrom(scenario->controller());
+  *scenario->mutable_controller() = preset;
   validate(*scenario, resolved);
 }
 

@@ -28,7 +28,8 @@ Scenario load_scenario(const std::string& path);
 // with a '/' or ending in .pbtxt is a file path and is returned as is.
 std::string gains_preset_file(const std::string& preset);
 
-// Merges a gains preset (a ControllerConfig text file) into scenario.controller.
+// Merges a gains preset (a ControllerConfig text file) under scenario.controller:
+// fields the scenario sets itself keep their values, the preset fills the rest.
 void apply_gains_preset(const std::string& path, Scenario* scenario);
 
 // Resolves a shipped file name ("condition1_nominal.pbtxt", "gains/paper.pbtxt"):

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -66,6 +67,10 @@ int main(int argc, char** argv) {
   run->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
       ->capture_default_str();
   run->add_flag("--noise", noise, "Switch the standard sensor noise on");
+  std::vector<std::string> overrides;
+  run->add_option("--override", overrides,
+                  "Scenario fields in text format merged on top, e.g. "
+                  "'controller { narc { eta3: 4.6e-3 } }' (repeatable)");
   run->add_option("--out", out_file, "Trace CSV to write")->required();
 
   std::string input_file;
@@ -97,6 +102,12 @@ int main(int argc, char** argv) {
       auto scenario = ehs::config::load_scenario(scenario_file);
       ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &scenario);
       if (noise) scenario.mutable_sensor()->set_noise_enabled(true);
+      for (std::size_t i = 0; i < overrides.size(); ++i) {
+        ehs::config::Scenario patch;
+        ehs::config::parse_text(overrides[i], "--override #" + std::to_string(i + 1), &patch);
+        scenario.MergeFrom(patch);
+        ehs::config::validate(scenario, "--override #" + std::to_string(i + 1));
+      }
       auto out = open_output(out_file);
       ehs::sim::TraceWriter writer(out);
       ehs::sim::RunOptions options;

@@ -37,6 +37,11 @@ check "unknown law exits 2 with the known ones" "[ $rc -eq 2 ] && grep -q 'pid, 
 "$sim" run --scenario /nonexistent.pbtxt --out "$tmp/c.csv" 2>"$tmp/err"; rc=$?
 check "missing file exits 2 naming it" "[ $rc -eq 2 ] && grep -q 'nonexistent.pbtxt' '$tmp/err'"
 
+"$sim" run --scenario condition1_nominal.pbtxt --controller narc --override 'duration_s: 0.5' --out "$tmp/o.csv" >/dev/null
+check "--override patches the scenario" "[ \$(wc -l < '$tmp/o.csv') -eq 501 ]"
+"$sim" run --override 'plant { load_mass_kg: -1 }' --out "$tmp/o.csv" 2>"$tmp/err"; rc=$?
+check "a bad --override is refused naming it" "[ $rc -eq 2 ] && grep -q 'override #1' '$tmp/err' && grep -q 'load_mass_kg' '$tmp/err'"
+
 printf 't,u\n0,0\n0.5,2\n1.0,-2\n' >"$tmp/u.csv"
 "$sim" open-loop --input "$tmp/u.csv" --out "$tmp/ol.csv"; rc=$?
 check "open-loop runs" "[ $rc -eq 0 ] && [ \$(wc -l < '$tmp/ol.csv') -gt 100 ]"
