@@ -44,7 +44,7 @@ class Supervisor {
   // current_limit_ma: the valve saturation, ControllerConfig.current_limit_ma.
   // Throws config::ConfigError for a config outside its ranges or rules
   // (supervisor_config_check.h) and std::invalid_argument for a bad limit.
-  Supervisor(const config::SupervisorConfig& config, double current_limit_ma);
+  explicit Supervisor(const config::SupervisorConfig& config, double current_limit_ma);
 
   // Throws std::invalid_argument when in.t is not finite or goes back in time
   // (a caller bug, never a property of the remote data).
