@@ -9,6 +9,7 @@ add_library(ehs_controller STATIC
   robust_gain.cpp
   adaptive_robust_controller.cpp
   control_law_factory.cpp
+  control_law_switcher.cpp
 )
 target_include_directories(ehs_controller PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_controller PUBLIC ehs_proto PRIVATE ehs_warnings)

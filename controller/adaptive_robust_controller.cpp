@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "controller/smooth_step.h"
+
 namespace ehs::control {
 namespace {
 
@@ -31,7 +33,8 @@ AdaptiveRobustController::AdaptiveRobustController(Variant variant,
       gamma_h1_(diag(gains.gamma_h1())),
       gamma_h2_(diag(gains.gamma_h2())),
       limit_ma_(current_limit_ma),
-      observer_(observer_params(gains), sample_time_s) {
+      observer_(observer_params(gains), sample_time_s),
+      blend_time_s_(gains.take_over_blend_s()) {
   const double f = gains.parameter_bound_fraction();
   boxes_.g = ParameterBox::around(nominal_.ag, f);
   boxes_.h1 = ParameterBox::around(nominal_.ah1, f);
@@ -57,10 +60,31 @@ void AdaptiveRobustController::reset() {
   dde_.reset();
   observer_.reset();
   u_prev_ = 0.0;
+  blend_active_ = false;
 }
 
-ControlOutput AdaptiveRobustController::update(const FilteredState& x, const ReferenceSample& ref,
-                                               double dt_s) {
+ReferenceSample AdaptiveRobustController::blended(const ReferenceSample& ref, double t) {
+  const double tb = blend_time_s_;
+  const SmoothStep m = smooth_step7((t - blend_t0_) / tb);
+  if (m.s >= 1.0) {
+    blend_active_ = false;
+    return ref;
+  }
+  // delta = p q with p = e0 + e1 (t - t0), q = 1 - s(tau); derivatives in t.
+  const double p = blend_e0_ + blend_e1_ * (t - blend_t0_);
+  const double q = 1.0 - m.s, q1 = -m.ds / tb, q2 = -m.d2s / (tb * tb),
+               q3 = -m.d3s / (tb * tb * tb);
+  ReferenceSample r = ref;
+  r.xd += p * q;
+  r.xd1 += blend_e1_ * q + p * q1;
+  r.xd2 += 2.0 * blend_e1_ * q1 + p * q2;
+  r.xd3 += 3.0 * blend_e1_ * q2 + p * q3;
+  return r;
+}
+
+ControlOutput AdaptiveRobustController::update(const FilteredState& x,
+                                               const ReferenceSample& desired, double dt_s) {
+  const ReferenceSample ref = blend_active_ ? blended(desired, x.t) : desired;
   const double xb3 = nominal_.xb3(x.p1, x.p2);
   const double dhat = dde_.estimate();
 
@@ -130,15 +154,16 @@ void AdaptiveRobustController::take_over(const FilteredState& x, const Reference
                                          double u_applied_ma) {
   // The estimator and observer restart from the current acceleration so the
   // first update sees no artificial disturbance step; u_prev keeps k3 continuous.
+  // The parameter estimates are kept (reset() first to restart from nominal).
   const double xb3 = nominal_.xb3(x.p1, x.p2);
-  dde_.reset(ref.xd2 - xb3);
+  blend_active_ = true;
+  blend_t0_ = x.t;
+  blend_e0_ = x.x1 - ref.xd;
+  blend_e1_ = x.x2 - ref.xd1;
+  const ReferenceSample start = blended(ref, x.t);
+  dde_.reset(start.xd2 - xb3);
   observer_.reset_to(xb3);
   u_prev_ = u_applied_ma;
-  if (take_over_policy_ == EstimatesOnTakeOver::kReset) {
-    ag_ = nominal_.ag;
-    ah1_ = nominal_.ah1;
-    ah2_ = nominal_.ah2;
-  }
 }
 
 }  // namespace ehs::control

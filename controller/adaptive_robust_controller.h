@@ -35,9 +35,6 @@ class AdaptiveRobustController final : public ControlLaw {
  public:
   enum class Variant { kDrc, kNarc };
 
-  // What take_over() does with the parameter estimates.
-  enum class EstimatesOnTakeOver { kKeep, kReset };
-
   AdaptiveRobustController(Variant variant, const config::RobustGains& gains,
                            const config::PlantParams& nominal_model, double current_limit_ma,
                            double sample_time_s);
@@ -45,9 +42,10 @@ class AdaptiveRobustController final : public ControlLaw {
   std::string_view name() const override { return variant_ == Variant::kNarc ? "narc" : "drc"; }
   void reset() override;
   ControlOutput update(const FilteredState& x, const ReferenceSample& ref, double dt_s) override;
+  // Bumpless: the error at the switch, e0 + e1 (t - t0), is added to the
+  // reference and blended out with a C3 smooth step over take_over_blend_s.
   void take_over(const FilteredState& x, const ReferenceSample& ref, double u_applied_ma) override;
 
-  void set_estimates_on_take_over(EstimatesOnTakeOver policy) { take_over_policy_ = policy; }
   const ModelCoefficients& nominal() const { return nominal_; }
   const ParameterBoxes& boxes() const { return boxes_; }
 
@@ -59,13 +57,18 @@ class AdaptiveRobustController final : public ControlLaw {
   double k1_, k2_;
   Vec3 gamma_g_, gamma_h1_, gamma_h2_;
   double limit_ma_;
-  EstimatesOnTakeOver take_over_policy_ = EstimatesOnTakeOver::kKeep;
 
   // Internal state (reset() restores it).
   Vec3 ag_, ah1_, ah2_;
   DisturbanceEstimator dde_;
   SlidingModeObserver observer_;
   double u_prev_ = 0.0;
+
+  // Take-over blend (inactive when blend_active_ is false).
+  double blend_time_s_;
+  bool blend_active_ = false;
+  double blend_t0_ = 0.0, blend_e0_ = 0.0, blend_e1_ = 0.0;
+  ReferenceSample blended(const ReferenceSample& ref, double t);
 };
 
 }  // namespace ehs::control

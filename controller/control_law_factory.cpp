@@ -27,6 +27,14 @@ std::unique_ptr<ControlLaw> make_control_law(std::string_view name,
     return std::make_unique<Arc>(Arc::Variant::kNarc, config.narc(), config.nominal_model(),
                                  limit, sample_time_s);
   }
+  require_known_law(name);
+  return nullptr;  // not reached: require_known_law threw
+}
+
+void require_known_law(std::string_view name) {
+  for (auto n : control_law_names()) {
+    if (n == name) return;
+  }
   std::string known;
   for (auto n : control_law_names()) known += (known.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("unknown control law '" + std::string(name) + "' (known: " + known +

@@ -17,4 +17,7 @@ std::unique_ptr<ControlLaw> make_control_law(std::string_view name,
 
 const std::vector<std::string_view>& control_law_names();
 
+// Throws std::invalid_argument naming `name` and the known laws unless it is one.
+void require_known_law(std::string_view name);
+
 }  // namespace ehs::control

@@ -1,5 +1,7 @@
 #include "controller/reference_generator.h"
 
+#include "controller/smooth_step.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -39,17 +41,12 @@ ReferenceSample ReferenceGenerator::at(double t) const {
   ReferenceSample r;
   if (kind_ == Kind::kPointToPoint) {
     const double tm = move_.move_time_s();
-    const double tau = std::clamp((t - move_.start_time_s()) / tm, 0.0, 1.0);
     const double dx = move_.end_m() - move_.start_m();
-    const double t2 = tau * tau, t3 = t2 * tau, t4 = t3 * tau, t5 = t4 * tau, t6 = t5 * tau,
-                 t7 = t6 * tau;
-    const bool moving = tau > 0.0 && tau < 1.0;
-    r.xd = move_.start_m() + dx * (35 * t4 - 84 * t5 + 70 * t6 - 20 * t7);
-    if (moving) {
-      r.xd1 = dx * (140 * t3 - 420 * t4 + 420 * t5 - 140 * t6) / tm;
-      r.xd2 = dx * (420 * t2 - 1680 * t3 + 2100 * t4 - 840 * t5) / (tm * tm);
-      r.xd3 = dx * (840 * tau - 5040 * t2 + 8400 * t3 - 4200 * t4) / (tm * tm * tm);
-    }
+    const SmoothStep m = smooth_step7((t - move_.start_time_s()) / tm);
+    r.xd = move_.start_m() + dx * m.s;
+    r.xd1 = dx * m.ds / tm;
+    r.xd2 = dx * m.d2s / (tm * tm);
+    r.xd3 = dx * m.d3s / (tm * tm * tm);
     return r;
   }
   for (const Sine& s : sines_) {

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "controller/control_law_factory.h"
+#include "controller/control_law_switcher.h"
 #include "controller/reference_generator.h"
 #include "controller/sensor_filter.h"
 #include "plant_sim/hydraulic_plant.h"
@@ -21,8 +24,17 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
   plant::SensorModel sensors(scenario.sensor());
   control::SensorFilter filter(scenario.filter(), dt);
   control::ReferenceGenerator reference(scenario.reference());
-  auto law = control::make_control_law(law_name, scenario.controller(), dt);
+  control::ControlLawSwitcher law(scenario.controller(), dt, law_name);
   TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
+
+  // Scheduled switches, as sample indices (a switch acts at a sample boundary).
+  std::vector<std::pair<std::uint64_t, const config::LawSwitch*>> switches;
+  for (const auto& sw : scenario.law_switch()) {
+    control::require_known_law(sw.law());
+    switches.emplace_back(static_cast<std::uint64_t>(std::llround(sw.time_s() / dt)), &sw);
+  }
+  std::size_t next_switch = 0;
+  double u_previous = 0.0;
 
   LoopSample s;
   for (std::uint64_t k = 0; k < steps; ++k) {
@@ -33,7 +45,11 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
     s.sensor = sensors.sample(s.truth, t, k);
     s.filtered = filter.filter(s.sensor);
     s.reference = reference.at(t);
-    s.control = law->update(s.filtered, s.reference, dt);
+    while (next_switch < switches.size() && switches[next_switch].first <= k) {
+      const config::LawSwitch& sw = *switches[next_switch++].second;
+      law.switch_to(sw.law(), s.filtered, s.reference, u_previous, sw.keep_estimates());
+    }
+    s.control = law.update(s.filtered, s.reference, dt);
     s.u_applied_ma = std::clamp(s.control.u_ma, -limit, limit);
     metrics.add(t, s.reference.xd, s.truth.x1, s.u_applied_ma);
     if (options.on_sample) {
@@ -42,6 +58,7 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
       options.on_sample(s);
     }
     plant.step(s.u_applied_ma, dt);
+    u_previous = s.u_applied_ma;
   }
 
   RunResult r;

@@ -155,7 +155,7 @@ TEST(AdaptiveRobustController, TakeOverKeepsOrResetsEstimates) {
   narc.take_over(x, r, 1.0);
   const auto kept = narc.update(x, r, kT).telemetry.theta;
   EXPECT_NEAR(kept[3], before[3], 1e-3 * std::abs(before[3]));
-  narc.set_estimates_on_take_over(Arc::EstimatesOnTakeOver::kReset);
+  narc.reset();
   narc.take_over(x, r, 1.0);
   narc.update(x, r, kT);
   EXPECT_NEAR(narc.update(x, r, kT).telemetry.theta[3], narc.nominal().ah1[0],

@@ -145,3 +145,51 @@ TEST(ClosedLoop, SubStepHalvingLeavesTheMetricsUnchanged) {
 
 }  // namespace
 }  // namespace ehs::sim
+
+namespace ehs::sim {
+namespace {
+
+// Bumpless switching at a sample boundary (issue 4): the valve current is
+// continuous across the switch and the tracking error stays bounded.
+TEST(LawSwitching, CurrentIsContinuousAndTrackingBoundedAcrossSwitches) {
+  config::Scenario s = config::load_scenario("condition1_nominal.pbtxt");
+  s.mutable_sensor()->set_noise_enabled(true);
+  s.set_duration_s(8.0);
+  const std::pair<double, const char*> plan[] = {{2.0, "pid"}, {4.0, "drc"}, {6.0, "narc"}};
+  for (const auto& [t, law] : plan) {
+    auto* sw = s.add_law_switch();
+    sw->set_time_s(t);
+    sw->set_law(law);
+  }
+  double typical_du = 0.0, max_jump = 0.0, worst_error_after_return = 0.0;
+  double u_prev = 0.0;
+  std::uint64_t n = 0;
+  RunOptions o;
+  o.on_sample = [&](const LoopSample& x) {
+    const double du = std::abs(x.u_applied_ma - u_prev);
+    const bool at_switch = x.k == 2000 || x.k == 4000 || x.k == 6000;
+    if (at_switch) {
+      max_jump = std::max(max_jump, du);
+    } else if (x.k > 100) {
+      typical_du += du;
+      ++n;
+    }
+    if (x.t > 6.5) {
+      worst_error_after_return = std::max(worst_error_after_return, std::abs(x.reference.xd - x.truth.x1));
+    }
+    u_prev = x.u_applied_ma;
+  };
+  run_closed_loop(s, "narc", o);
+  typical_du /= static_cast<double>(n);
+  EXPECT_LT(max_jump, 0.2) << "mA jump at a switch";
+  EXPECT_LT(worst_error_after_return, 0.3e-3) << "NARC after PID and DRC";
+}
+
+TEST(LawSwitching, UnknownLawInTheScheduleIsRefusedUpFront) {
+  config::Scenario s;
+  s.add_law_switch()->set_law("lqr");
+  EXPECT_THROW(run_closed_loop(s, "narc"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ehs::sim
