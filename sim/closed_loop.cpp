@@ -11,6 +11,7 @@
 #include "controller/sensor_filter.h"
 #include "plant_sim/hydraulic_plant.h"
 #include "plant_sim/sensor_model.h"
+#include "supervisor/supervisor.h"
 
 namespace ehs::sim {
 
@@ -25,6 +26,9 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
   control::SensorFilter filter(scenario.filter(), dt);
   control::ReferenceGenerator reference(scenario.reference());
   control::ControlLawSwitcher law(scenario.controller(), dt, law_name);
+  supervisor::Supervisor guard(scenario.supervisor(), limit);
+  guard.force_running(std::string(law_name));
+  supervisor::SupervisorInput guard_in;
   TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
 
   // Scheduled switches, as sample indices (a switch acts at a sample boundary).
@@ -50,7 +54,10 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
       law.switch_to(sw.law(), s.filtered, s.reference, u_previous, sw.keep_estimates());
     }
     s.control = law.update(s.filtered, s.reference, dt);
-    s.u_applied_ma = std::clamp(s.control.u_ma, -limit, limit);
+    guard_in.t = t;
+    guard_in.measurement = s.sensor;
+    guard_in.request = supervisor::ValveRequest{s.control.u_ma, k, t};
+    s.u_applied_ma = guard.step(guard_in).u_ma;
     metrics.add(t, s.reference.xd, s.truth.x1, s.u_applied_ma);
     if (options.on_sample) {
       s.load_force_n = plant.load_force_n();

@@ -7,7 +7,7 @@
 //   sample = sensors.sample(plant.state(), t_k, k)        plant process
 //   f      = filter.filter(sample)                        sensor-filter process
 //   r      = reference.at(t_k);  out = law.update(f, r, T) controller process
-//   cmd    = command guard(out.u_ma)                      supervisor process
+//   cmd    = supervisor.step(t_k, sample, out.u_ma)       supervisor process
 //   plant.step(cmd, T)                                    plant process (ZOH of cmd)
 
 #include <cstdint>

@@ -39,9 +39,13 @@ BENCHMARK_CAPTURE(law_step, pid, "pid");
 BENCHMARK_CAPTURE(law_step, drc, "drc");
 BENCHMARK_CAPTURE(law_step, narc, "narc");
 
+// Arg: plant sub-step in microseconds (0 = the configured default).
 void closed_loop_20s(benchmark::State& state, const char* law_name) {
   ehs::config::Scenario s = ehs::config::load_scenario("condition2_sudden_load.pbtxt");
   s.mutable_sensor()->set_noise_enabled(true);
+  if (state.range(0) > 0) {
+    s.mutable_plant()->set_integration_substep_s(static_cast<double>(state.range(0)) * 1e-6);
+  }
   for (auto _ : state) {
     benchmark::DoNotOptimize(ehs::sim::run_closed_loop(s, law_name));
   }
@@ -49,8 +53,10 @@ void closed_loop_20s(benchmark::State& state, const char* law_name) {
       s.duration_s() * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["substep_us"] = s.plant().integration_substep_s() * 1e6;
 }
-BENCHMARK_CAPTURE(closed_loop_20s, narc, "narc")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(closed_loop_20s, pid, "pid")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(closed_loop_20s, narc, "narc")
+    ->Arg(0)->Arg(25)->Arg(50)->Arg(100)->Arg(125)->Arg(200)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(closed_loop_20s, pid, "pid")->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
