@@ -28,9 +28,11 @@ std::optional<double> time_of(const Message& m) {
 
 }  // namespace
 
-std::string_view kind_name(const Record& record) {
-  for (const auto& [kind, name] : kKinds) {
-    if (kind == record.kind_case()) return name;
+std::string_view kind_name(const Record& record) { return kind_name(record.kind_case()); }
+
+std::string_view kind_name(Record::KindCase kind) {
+  for (const auto& [known, name] : kKinds) {
+    if (known == kind) return name;
   }
   return "unknown";
 }

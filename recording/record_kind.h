@@ -14,6 +14,7 @@ namespace ehs::recording {
 // "mode_ack", "status", "timing", "service_state", "truth"; "unknown" for a
 // kind this build does not know.
 std::string_view kind_name(const Record& record);
+std::string_view kind_name(Record::KindCase kind);
 
 // Record::KindCase for a name above; nullopt for anything else.
 std::optional<Record::KindCase> kind_from_name(std::string_view name);

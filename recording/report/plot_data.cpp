@@ -1,0 +1,91 @@
+#include "recording/report/plot_data.h"
+
+#include <array>
+#include <cstdio>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "recording/report/timing_report.h"
+
+namespace ehs::recording::report {
+namespace {
+constexpr int kThetaCount = 9;  // [a1 a2 1 | a3 a4 a5 | a6 a7 a8]
+constexpr double kMillimetresPerMetre = 1e3;
+
+std::string number(double v) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.17g", v);
+  return buf.data();
+}
+
+std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : ""; }
+
+std::optional<double> at(const google::protobuf::RepeatedField<double>& v, int i) {
+  if (i < v.size()) return v.Get(i);
+  return std::nullopt;
+}
+}  // namespace
+
+std::size_t write_plot_series(const Recording& recording, std::ostream& out) {
+  std::unordered_map<std::uint64_t, const GroundTruth*> truth;
+  std::unordered_map<std::uint64_t, double> measured_x1;
+  std::unordered_map<std::uint64_t, double> applied_u;
+  for (const Record& r : recording.records) {
+    if (r.has_truth()) truth.emplace(r.truth().seq(), &r.truth());
+    if (r.has_sensor()) measured_x1.emplace(r.sensor().seq(), r.sensor().x1());
+    if (r.has_command()) applied_u.emplace(r.command().seq(), r.command().u_ma());
+  }
+  out << "t,xd,x1,e_mm,u_ma,dhat,d_true";
+  for (int i = 0; i < kThetaCount; ++i) out << ",theta_" << i;
+  out << "\n";
+  std::size_t rows = 0;
+  std::unordered_set<std::uint64_t> seen;
+  for (const Record& r : recording.records) {
+    if (!r.has_request() || !seen.insert(r.request().seq()).second) continue;
+    const ValveRequest& q = r.request();
+    std::optional<double> x1;
+    std::optional<double> d_true;
+    if (const auto it = truth.find(q.seq()); it != truth.end()) {
+      x1 = it->second->x1();
+      d_true = it->second->disturbance_m_per_s2();
+    } else if (const auto m = measured_x1.find(q.seq()); m != measured_x1.end()) {
+      x1 = m->second;
+    }
+    const auto u = applied_u.find(q.seq());
+    std::optional<double> e_mm;
+    if (x1) e_mm = (q.xd() - *x1) * kMillimetresPerMetre;
+    out << number(q.t()) << ',' << number(q.xd()) << ',' << optional_number(x1) << ','
+        << optional_number(e_mm) << ',' << number(u != applied_u.end() ? u->second : q.u_ma())
+        << ',' << (q.has_dhat() ? number(q.dhat()) : "") << ',' << optional_number(d_true);
+    for (int i = 0; i < kThetaCount; ++i) out << ',' << optional_number(at(q.theta(), i));
+    out << "\n";
+    ++rows;
+  }
+  if (rows == 0) {
+    throw std::runtime_error(recording.path + ": no valve-request records: nothing to plot");
+  }
+  return rows;
+}
+
+void write_parameter_table(const Recording& recording, std::ostream& out) {
+  const ParameterSet& p = recording.header.parameters();
+  out << "index,nominal,min,max,truth\n";
+  for (int i = 0; i < kThetaCount; ++i) {
+    out << i << ',' << optional_number(at(p.nominal(), i)) << ',' << optional_number(at(p.min(), i))
+        << ',' << optional_number(at(p.max(), i)) << ',' << optional_number(at(p.truth(), i))
+        << "\n";
+  }
+}
+
+std::size_t write_loop_latencies(const Recording& recording, std::ostream& out) {
+  const auto ages = publish_ages_us(recording, Record::kCommand);
+  out << "latency_us\n";
+  for (const double a : ages) out << number(a) << "\n";
+  return ages.size();
+}
+
+}  // namespace ehs::recording::report
