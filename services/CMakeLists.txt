@@ -50,3 +50,26 @@ add_library(ehs_rig_nodes STATIC
   nodes/supervisor_node.cpp)
 target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_controller
   PRIVATE ehs_warnings)
+
+# --- DDS: participant and typed endpoints, the shared service shell, run records.
+add_library(ehs_rig_dds STATIC
+  pubsub/dds_participant.cpp
+  app/service_shell.cpp
+  app/trace_files.cpp)
+target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_topic_pubsub fastrtps CLI11::CLI11
+  Threads::Threads PRIVATE ehs_warnings)
+
+foreach(svc plant filter controller supervisor)
+  add_executable(ehs-${svc} main/ehs_${svc}_main.cpp)
+  target_link_libraries(ehs-${svc} PRIVATE ehs_rig_dds ehs_warnings)
+  install(TARGETS ehs-${svc} RUNTIME DESTINATION bin)
+endforeach()
+
+# --- The launcher: ehs-rig run / table1.
+add_library(ehs_rig_launcher STATIC launcher/child_process.cpp launcher/rig_runner.cpp)
+target_link_libraries(ehs_rig_launcher PUBLIC ehs_rig_dds ehs_sim_core PRIVATE ehs_warnings)
+add_executable(ehs-rig main/ehs_rig_main.cpp)
+target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)
+# The launcher starts the services from its own directory.
+add_dependencies(ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor)
+install(TARGETS ehs-rig RUNTIME DESTINATION bin)

@@ -1,0 +1,162 @@
+#include "services/app/service_shell.h"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include "config/config_loader.h"
+#include "services/app/rig_config.h"
+#include "services/timing/wall_clock.h"
+#include "services/topics/conversions.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int /*sig*/) { g_stop.store(true); }
+
+}  // namespace
+
+void add_service_options(CLI::App& app, ServiceOptions& o, bool with_trace, bool with_law) {
+  app.add_option("--scenario", o.scenario, "Scenario file (a path, or a name in configs/)")
+      ->capture_default_str();
+  app.add_option("--gains", o.gains, "Gains preset (stable, paper) or a ControllerConfig file");
+  app.add_flag("--noise", o.noise, "Switch the standard sensor noise on");
+  app.add_option("--rig", o.rig, "Rig config file (clock, transport, discovery, timing)")
+      ->capture_default_str();
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)");
+  app.add_option("--qos", o.qos, "Fast DDS XML profile file (overrides the rig config)");
+  app.add_option("--duration", o.duration_s, "Stop after this many wall-clock seconds (0 = never)");
+  if (with_trace) {
+    app.add_option("--trace-out", o.trace_out, "Write this process's run record (CSV) when done");
+  }
+  if (with_law) {
+    app.add_option("--controller", o.law, "Control law: pid, drc or narc")->capture_default_str();
+  }
+}
+
+ServiceConfig configure_service(const ServiceOptions& o) {
+  ServiceConfig c;
+  c.scenario = config::load_scenario(o.scenario);
+  if (!o.gains.empty()) {
+    config::apply_gains_preset(config::gains_preset_file(o.gains), &c.scenario);
+  }
+  if (o.noise) c.scenario.mutable_sensor()->set_noise_enabled(true);
+  const std::string rig_path = config::resolve_config_path(o.rig);
+  c.rig = load_rig_config(rig_path);
+  if (o.domain >= 0) {
+    c.rig.set_domain_id(static_cast<std::uint32_t>(o.domain));
+    validate_rig_config(c.rig, "--domain");
+  }
+  if (!o.qos.empty()) c.rig.set_qos_profile_file(o.qos);
+  check_rig_against_scenario(c.rig, c.scenario, rig_path);
+  c.qos_file = config::resolve_config_path(c.rig.qos_profile_file());
+  if (access(c.qos_file.c_str(), R_OK) != 0) {
+    throw config::ConfigError(c.qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
+  }
+  if (!law_id(o.law)) {
+    throw config::ConfigError("--controller", 0, "controller",
+                              "unknown control law \"" + o.law + "\" (expected pid, drc or narc)");
+  }
+  c.settings = make_loop_settings(c.scenario, c.rig);
+  return c;
+}
+
+void install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool stop_requested() { return g_stop.load(); }
+
+void apply_realtime_priority(const config::RigConfig& rig, const char* service) {
+  if (rig.realtime_priority() == 0) return;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    log_line(service, std::string("mlockall refused: ") + std::strerror(errno));
+  }
+  sched_param p{};
+  p.sched_priority = static_cast<int>(rig.realtime_priority());
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    log_line(service, std::string("SCHED_FIFO refused (needs CAP_SYS_NICE): ") +
+                          std::strerror(errno) + "; running with normal scheduling");
+  }
+}
+
+ServiceReporter::ServiceReporter(DdsParticipant& dds, std::string service)
+    : service_(std::move(service)),
+      state_(dds.publisher<msg::ServiceState>(topics::kServiceState, TopicKind::kState)),
+      stats_(dds.publisher<msg::TimingStats>(topics::kTimingStats, TopicKind::kState)) {}
+
+void ServiceReporter::state(msg::LifecycleState s, const std::string& detail) {
+  msg::ServiceState m;
+  m.service(service_);
+  m.pid(static_cast<long long>(getpid()));
+  m.state(s);
+  m.detail(detail.substr(0, 255));
+  m.publish_time_ns(wall_clock_ns());
+  state_->publish(m);
+}
+
+void ServiceReporter::stats(const msg::TimingStats& s) { stats_->publish(s); }
+
+bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
+                       const std::function<bool(std::int64_t now_ns)>& body) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto limit = std::chrono::duration<double>(duration_s);
+  auto next = start;
+  while (!stop_requested()) {
+    if (duration_s > 0 && std::chrono::steady_clock::now() - start >= limit) return true;
+    if (!body(wall_clock_ns())) return false;
+    next += period;
+    std::this_thread::sleep_until(next);
+    const auto now = std::chrono::steady_clock::now();
+    if (now > next + period) next = now;  // fell behind: skip, never burst
+  }
+  return true;
+}
+
+void log_line(const char* service, const std::string& text) {
+  std::fprintf(stderr, "%s: %s\n", service, text.c_str());
+  std::fflush(stderr);
+}
+
+int service_main(const char* name, int argc, char** argv, bool with_trace, bool with_law,
+                 const std::function<int(const ServiceOptions&, const ServiceConfig&)>& service) {
+  CLI::App app{std::string(name) + ": one process of the distributed EHS rig (docs/distributed-rig.md)"};
+  ServiceOptions o;
+  add_service_options(app, o, with_trace, with_law);
+  CLI11_PARSE(app, argc, argv);
+  install_stop_signals();
+  ServiceConfig c;
+  try {
+    c = configure_service(o);
+  } catch (const config::ConfigError& e) {
+    log_line(name, std::string("configuration error: ") + e.what());
+    return kExitConfig;
+  } catch (const std::exception& e) {
+    log_line(name, std::string("configuration error: ") + e.what());
+    return kExitConfig;
+  }
+  try {
+    apply_realtime_priority(c.rig, name);
+    return service(o, c);
+  } catch (const DdsError& e) {
+    log_line(name, std::string("DDS: ") + e.what());
+    return kExitMiddleware;
+  } catch (const std::exception& e) {
+    log_line(name, e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace ehs::services

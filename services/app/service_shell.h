@@ -1,0 +1,95 @@
+#pragma once
+// What every rig executable shares (style lesson 12): the command line, the
+// configure step (load + validate every file before joining the DDS domain),
+// the stop signals, the lifecycle reports on ehs/service_state and the timing
+// reports on ehs/timing_stats, and the exit codes.
+//
+//   configure   parse and validate scenario + rig config; errors exit 2 here
+//   activate    join the domain, create readers and writers, report ACTIVE
+//   run         until SIGINT/SIGTERM, --duration, or the service's own end
+//   deactivate  safe state where the service has one, final reports, leave
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "idl/ehs_config.pb.h"
+#include "idl/ehs_rig.pb.h"
+#include "idl/ehs_topics.h"
+#include "services/nodes/loop_settings.h"
+#include "services/pubsub/dds_participant.h"
+
+namespace ehs::services {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitConfig = 2;          // refused before joining the domain
+inline constexpr int kExitStartupTimeout = 3;  // an input never delivered a first sample
+inline constexpr int kExitMiddleware = 4;      // Fast DDS refused (participant, profile file)
+
+struct ServiceOptions {
+  std::string scenario = "condition1_nominal.pbtxt";
+  std::string gains;          // optional gains preset merged into the scenario
+  bool noise = false;         // switch the standard sensor noise on
+  std::string rig = "rig/lockstep.pbtxt";
+  int domain = -1;            // overrides the rig config's domain_id when >= 0
+  std::string qos;            // overrides the rig config's qos_profile_file
+  double duration_s = 0;      // wall-clock limit, 0 = none
+  std::string trace_out;      // plant, controller: the run record for ehs-rig
+  std::string law = "narc";   // controller only
+};
+
+struct ServiceConfig {
+  config::Scenario scenario;
+  config::RigConfig rig;
+  std::string qos_file;  // resolved
+  LoopSettings settings;
+};
+
+void add_service_options(CLI::App& app, ServiceOptions& o, bool with_trace, bool with_law);
+
+// Loads and validates everything; throws config::ConfigError.
+ServiceConfig configure_service(const ServiceOptions& o);
+
+// SIGINT / SIGTERM set the stop flag; the loops poll it.
+void install_stop_signals();
+bool stop_requested();
+
+// Mlocks memory and asks for SCHED_FIFO when the rig config says so; reports
+// a refusal on stderr and carries on.
+void apply_realtime_priority(const config::RigConfig& rig, const char* service);
+
+// Publishes this process's lifecycle state and timing statistics.
+class ServiceReporter {
+ public:
+  ServiceReporter(DdsParticipant& dds, std::string service);
+  void state(msg::LifecycleState s, const std::string& detail);
+  void stats(const msg::TimingStats& s);
+  const std::string& service() const { return service_; }
+
+ private:
+  std::string service_;
+  std::unique_ptr<Publisher<msg::ServiceState>> state_;
+  std::unique_ptr<Publisher<msg::TimingStats>> stats_;
+};
+
+// Runs `body` every `period` until a stop signal, the wall-clock limit, or
+// body returning false. Returns true when stopped from outside.
+bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
+                       const std::function<bool(std::int64_t now_ns)>& body);
+
+// The common main: CLI parsing, configure, then `service` (activate, run,
+// deactivate), mapping failures to the exit codes above with a one-line
+// message naming the service.
+int service_main(const char* name, int argc, char** argv, bool with_trace, bool with_law,
+                 const std::function<int(const ServiceOptions&, const ServiceConfig&)>& service);
+
+// Log lines: "ehs-plant: <text>" on stderr.
+void log_line(const char* service, const std::string& text);
+
+}  // namespace ehs::services

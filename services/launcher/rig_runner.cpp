@@ -1,0 +1,242 @@
+#include "services/launcher/rig_runner.h"
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <google/protobuf/text_format.h>
+
+#include "controller/reference_generator.h"
+#include "services/app/trace_files.h"
+#include "services/launcher/child_process.h"
+#include "services/pubsub/dds_participant.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+namespace {
+
+constexpr std::chrono::milliseconds kMonitorPoll{5};
+constexpr std::chrono::milliseconds kStopGrace{5000};
+constexpr std::chrono::milliseconds kFinalReportWait{300};
+constexpr double kTimeoutMarginS = 30.0;
+constexpr std::size_t kLogTailLines = 8;
+
+void write_text(const std::string& path, const google::protobuf::Message& m) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(m, &text);
+  std::ofstream out(path);
+  out << "# Written by ehs-rig for one run; every service of the run loads it.\n" << text;
+  if (!out) throw RigFailure(path + ": cannot write");
+}
+
+std::string log_tail(const std::string& path) {
+  std::ifstream in(path);
+  std::deque<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    lines.push_back(line);
+    if (lines.size() > kLogTailLines) lines.pop_front();
+  }
+  std::string out;
+  for (const std::string& l : lines) out += "\n    " + l;
+  return out;
+}
+
+// What the launcher hears on the state topics.
+struct Reports {
+  std::mutex mu;
+  std::map<std::string, msg::ServiceState> states;
+  std::map<std::string, msg::TimingStats> finals;  // key: service + topic
+};
+
+std::vector<sim::LoopSample> join_records(const config::Scenario& scenario,
+                                          const std::vector<PlantTraceRow>& plant,
+                                          const std::vector<ControllerTraceRow>& ctrl) {
+  const control::ReferenceGenerator reference(scenario.reference());
+  std::map<std::uint64_t, const ControllerTraceRow*> by_k;
+  for (const ControllerTraceRow& r : ctrl) by_k[r.k] = &r;
+  std::vector<sim::LoopSample> out;
+  out.reserve(plant.size());
+  for (const PlantTraceRow& p : plant) {
+    sim::LoopSample s;
+    s.k = p.k;
+    s.t = p.t;
+    s.truth = p.truth;
+    s.load_force_n = p.load_force_n;
+    s.true_xb3 = p.true_xb3;
+    s.sensor = p.sensor;
+    s.u_applied_ma = p.u_applied_ma;
+    const auto it = by_k.find(p.k);
+    if (it != by_k.end()) {
+      s.reference = it->second->reference;
+      s.filtered = it->second->filtered;
+      s.control = it->second->output;
+    } else {
+      s.reference = reference.at(p.t);  // the controller never saw this sample
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string own_directory() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string path(buf, static_cast<std::size_t>(n));
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+RigRunResult run_rig(const RigRunRequest& req) {
+  const auto t_start = std::chrono::steady_clock::now();
+  mkdir(req.work_dir.c_str(), 0755);
+  const std::string scenario_file = req.work_dir + "/scenario.pbtxt";
+  const std::string rig_file = req.work_dir + "/rig.pbtxt";
+  const std::string plant_record = req.work_dir + "/plant.csv";
+  const std::string controller_record = req.work_dir + "/controller.csv";
+  write_text(scenario_file, req.scenario);
+  write_text(rig_file, req.rig);
+  std::remove(plant_record.c_str());
+  std::remove(controller_record.c_str());
+
+  auto say = [&](const std::string& text) {
+    if (req.verbose) std::fprintf(stderr, "ehs-rig: %s\n", text.c_str());
+  };
+
+  // The launcher listens to the state topics: progress and final timing reports.
+  DdsParticipant dds(req.rig, req.qos_file, topics::kServiceLauncher);
+  Reports reports;
+  auto states = dds.subscribe<msg::ServiceState>(
+      topics::kServiceState, TopicKind::kState,
+      [&reports](const msg::ServiceState& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(reports.mu);
+        reports.states[m.service().to_string()] = m;
+      });
+  auto stats = dds.subscribe<msg::TimingStats>(
+      topics::kTimingStats, TopicKind::kState, [&reports](const msg::TimingStats& m, std::int64_t) {
+        if (!m.final_report()) return;
+        std::lock_guard<std::mutex> lock(reports.mu);
+        reports.finals[m.service().to_string() + " " + m.topic().to_string()] = m;
+      });
+
+  std::vector<std::unique_ptr<ChildProcess>> children;
+  auto start = [&](const std::string& name, std::vector<std::string> argv) -> ChildProcess& {
+    children.push_back(std::make_unique<ChildProcess>(name, argv, req.work_dir + "/" + name + ".log"));
+    say("started " + name + " (pid " + std::to_string(children.back()->pid()) + ")");
+    return *children.back();
+  };
+  const config::RigDiscovery& disc = req.rig.discovery();
+  if (disc.mode() == config::RigDiscovery::SERVER && disc.launch_server()) {
+    start("fast-discovery-server",
+          {"fast-discovery-server", "-i", "0", "-l", disc.server_address(), "-p",
+           std::to_string(disc.server_port())});
+  }
+  const std::vector<std::string> common = {"--scenario", scenario_file, "--rig", rig_file, "--qos",
+                                           req.qos_file};
+  auto argv_for = [&](const char* service, std::vector<std::string> extra) {
+    std::vector<std::string> a = {req.bin_dir + "/" + service};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  start(topics::kServiceSupervisor, argv_for(topics::kServiceSupervisor, {}));
+  start(topics::kServiceController,
+        argv_for(topics::kServiceController,
+                 {"--controller", req.law, "--trace-out", controller_record}));
+  start(topics::kServiceFilter, argv_for(topics::kServiceFilter, {}));
+  ChildProcess& plant =
+      start(topics::kServicePlant, argv_for(topics::kServicePlant, {"--trace-out", plant_record}));
+
+  const double timeout_s = req.timeout_s > 0 ? req.timeout_s
+                                             : req.rig.timing().startup_timeout_s() +
+                                                   2 * req.scenario.duration_s() + kTimeoutMarginS;
+  const auto deadline = t_start + std::chrono::duration<double>(timeout_s);
+  auto fail = [&](const std::string& why, const ChildProcess* who) {
+    std::string text = why;
+    {
+      std::lock_guard<std::mutex> lock(reports.mu);
+      for (const auto& [name, st] : reports.states) {
+        if (st.state() == msg::LIFECYCLE_FAILED) text += "; " + name + " reported: " + st.detail().to_string();
+      }
+    }
+    if (who) text += "\n  last lines of " + who->name() + ".log:" + log_tail(req.work_dir + "/" + who->name() + ".log");
+    for (auto& c : children) c->stop(kStopGrace);
+    throw RigFailure(text);
+  };
+  bool all_active = false;
+  while (!plant.poll()) {
+    for (auto& c : children) {
+      if (c.get() != &plant && c->poll()) {
+        fail(c->name() + " (pid " + std::to_string(c->pid()) + ") " + c->describe() +
+                 " before the scenario completed",
+             c.get());
+      }
+    }
+    if (!all_active) {
+      std::lock_guard<std::mutex> lock(reports.mu);
+      int active = 0;
+      for (const char* s : {topics::kServicePlant, topics::kServiceFilter,
+                            topics::kServiceController, topics::kServiceSupervisor}) {
+        const auto it = reports.states.find(s);
+        if (it != reports.states.end() && it->second.state() == msg::LIFECYCLE_ACTIVE) ++active;
+      }
+      if (active == 4) {
+        all_active = true;
+        say("all four services active; running " + req.scenario.name() + " with " + req.law);
+      }
+    }
+    if (std::chrono::steady_clock::now() > deadline) {
+      fail("the run did not finish within " + std::to_string(timeout_s) + " s", &plant);
+    }
+    std::this_thread::sleep_for(kMonitorPoll);
+  }
+  if (!plant.exited_ok()) {
+    fail(std::string(topics::kServicePlant) + " (pid " + std::to_string(plant.pid()) + ") " +
+             plant.describe(),
+         &plant);
+  }
+  // The scenario is complete: stop the others cleanly (SIGTERM: safe state, final reports).
+  std::string unclean;
+  for (auto& c : children) {
+    if (c.get() == &plant) continue;
+    c->stop(kStopGrace);
+    if (!c->exited_ok()) unclean += " " + c->name() + " " + c->describe() + ";";
+  }
+  if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
+  std::this_thread::sleep_for(kFinalReportWait);
+
+  RigRunResult result;
+  result.samples = join_records(req.scenario, read_plant_trace(plant_record),
+                                read_controller_trace(controller_record));
+  const control::ReferenceGenerator reference(req.scenario.reference());
+  sim::TrackingMetricsAccumulator metrics(reference.fundamental_hz(), sim::RunOptions{}.settle_time_s,
+                                          req.scenario.controller().current_limit_ma());
+  for (const sim::LoopSample& s : result.samples) {
+    metrics.add(s.t, s.reference.xd, s.truth.x1, s.u_applied_ma);
+  }
+  result.metrics = metrics.result();
+  {
+    std::lock_guard<std::mutex> lock(reports.mu);
+    for (const auto& [key, st] : reports.finals) result.stats.push_back(st);
+    const auto sup = reports.states.find(topics::kServiceSupervisor);
+    if (sup != reports.states.end()) result.supervisor_detail = sup->second.detail().to_string();
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return result;
+}
+
+}  // namespace ehs::services

@@ -1,0 +1,52 @@
+#pragma once
+// One run of the distributed rig on this machine: what `ehs-rig run` and
+// `ehs-rig table1` do. Starts every process (and the discovery server when
+// the rig config asks for it), waits for the scenario to complete, stops
+// everything cleanly, and joins the processes' run records into the same
+// per-sample record and metrics ehs-sim produces. A child that dies, a
+// service that reports FAILED, or a run that outlives its time limit is a
+// RigFailure naming the process and the reason.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "idl/ehs_config.pb.h"
+#include "idl/ehs_rig.pb.h"
+#include "idl/ehs_topics.h"
+#include "sim/closed_loop.h"
+#include "sim/tracking_metrics.h"
+
+namespace ehs::services {
+
+class RigFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct RigRunRequest {
+  config::Scenario scenario;  // effective: gains and noise already applied
+  std::string law = "narc";
+  config::RigConfig rig;      // effective: domain override applied
+  std::string qos_file;       // resolved path
+  std::string bin_dir;        // where ehs-plant & co. are
+  std::string work_dir;       // created; scenario, rig config, run records, logs
+  double timeout_s = 0;       // 0 = startup timeout + 2 x duration + a margin
+  bool verbose = true;        // progress lines on stderr
+};
+
+struct RigRunResult {
+  std::vector<sim::LoopSample> samples;  // one per plant sample, ehs-sim's LoopSample
+  sim::TrackingMetrics metrics;
+  std::vector<msg::TimingStats> stats;   // final report of every service and input topic
+  std::string supervisor_detail;         // the supervisor's last lifecycle detail (fault reason)
+  double wall_time_s = 0;
+};
+
+RigRunResult run_rig(const RigRunRequest& request);
+
+// Directory of the running executable (to find the sibling service binaries).
+std::string own_directory();
+
+}  // namespace ehs::services

@@ -1,0 +1,208 @@
+// ehs-rig: the launcher of the distributed rig on this machine.
+//
+//   ehs-rig run SCENARIO [--controller narc] [--gains stable] [--noise] [--rig FILE]
+//               [--domain N] [--qos FILE] [--out trace.csv] [--keep DIR]
+//   ehs-rig table1 [--gains stable] [--rig FILE] [--domain N] [--parallel 2] [--json]
+//
+// `run` starts ehs-supervisor, ehs-controller, ehs-filter and ehs-plant (and
+// fast-discovery-server when the rig config asks for it), runs the scenario,
+// stops everything, prints the metrics and timing statistics; a process that
+// dies is named with the reason and the exit status is non-zero. `table1` runs
+// the paper's Table 1 through the rig (lockstep unless --rig says otherwise)
+// and prints it as `ehs-sim table1` does.
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "config/config_loader.h"
+#include "services/app/rig_config.h"
+#include "services/app/service_shell.h"
+#include "services/launcher/rig_runner.h"
+#include "services/timing/topic_monitor.h"
+#include "services/topics/conversions.h"
+#include "sim/table1.h"
+#include "sim/trace_writer.h"
+
+namespace {
+
+namespace svc = ehs::services;
+
+// Concurrent rigs of `table1` use consecutive domains from the base.
+constexpr unsigned kMaxDomainId = 232;
+
+std::string make_work_dir(const std::string& keep) {
+  if (!keep.empty()) return keep;
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = std::string(tmp ? tmp : "/tmp") + "/ehs-rig-XXXXXX";
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create " + pattern);
+  return pattern;
+}
+
+void remove_work_dir(const std::string& dir) {
+  for (const char* f : {"scenario.pbtxt", "rig.pbtxt", "plant.csv", "controller.csv",
+                        "ehs-plant.log", "ehs-filter.log", "ehs-controller.log",
+                        "ehs-supervisor.log", "fast-discovery-server.log"}) {
+    std::remove((dir + "/" + f).c_str());
+  }
+  rmdir(dir.c_str());
+}
+
+void print_metrics(const std::string& scenario, const std::string& law,
+                   const ehs::sim::TrackingMetrics& m) {
+  std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
+              "max|u| = %.3f mA, saturated = %.2f %%\n",
+              scenario.c_str(), law.c_str(), m.max_error_mm, m.mean_error_mm, m.phase_lag_deg,
+              m.max_error_after_settle_mm, m.max_abs_u_ma, m.saturated_percent);
+  // Exact values, for comparisons with ehs-sim.
+  std::printf("exact: M=%.17g mu=%.17g phi=%.17g\n", m.max_error_mm, m.mean_error_mm,
+              m.phase_lag_deg);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ehs-rig: run the distributed EHS rig (four processes over Fast DDS) on this machine"};
+  app.require_subcommand(1);
+  std::string scenario_file, law = "narc", gains = "stable", rig_file = svc::kDefaultRigFile;
+  std::string qos, out_file, keep;
+  int domain = -1;
+  bool noise = false, json = false;
+  unsigned parallel = 2;
+  double timeout_s = 0;
+
+  auto* run = app.add_subcommand("run", "Run one scenario through the rig");
+  run->add_option("scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
+      ->required();
+  run->add_option("--controller", law, "Control law: pid, drc or narc")->capture_default_str();
+  run->add_flag("--noise", noise, "Switch the standard sensor noise on");
+  run->add_option("--out", out_file, "Per-sample trace CSV (the format of ehs-sim run --out)");
+  run->add_option("--keep", keep, "Keep the run's files (configs, records, logs) in this directory");
+  auto* table1 = app.add_subcommand("table1", "The paper's Table 1 through the rig");
+  table1->add_flag("--json", json, "Print JSON instead of the table");
+  table1->add_option("--parallel", parallel, "Rigs run at once (each on its own domain)")
+      ->capture_default_str();
+  for (CLI::App* sub : {run, table1}) {
+    sub->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
+        ->capture_default_str();
+    sub->add_option("--rig", rig_file, "Rig config file")->capture_default_str();
+    sub->add_option("--domain", domain, "DDS domain id (overrides the rig config)");
+    sub->add_option("--qos", qos, "Fast DDS XML profile file (overrides the rig config)");
+    sub->add_option("--timeout", timeout_s, "Give up on a run after this many seconds");
+  }
+  CLI11_PARSE(app, argc, argv);
+
+  // Configure: everything is validated before any process starts.
+  ehs::config::RigConfig rig;
+  std::string qos_file;
+  try {
+    rig = svc::load_rig_config(rig_file);
+    if (domain >= 0) {
+      rig.set_domain_id(static_cast<std::uint32_t>(domain));
+      svc::validate_rig_config(rig, "--domain");
+    }
+    if (!qos.empty()) rig.set_qos_profile_file(qos);
+    qos_file = ehs::config::resolve_config_path(rig.qos_profile_file());
+    if (access(qos_file.c_str(), R_OK) != 0) {
+      throw ehs::config::ConfigError(qos_file, 0, "qos_profile_file",
+                                     "cannot read the QoS profile file");
+    }
+    if (run->parsed() && !svc::law_id(law)) {
+      throw ehs::config::ConfigError("--controller", 0, "controller",
+                                     "unknown control law \"" + law + "\" (expected pid, drc or narc)");
+    }
+  } catch (const ehs::config::ConfigError& e) {
+    std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
+    return svc::kExitConfig;
+  }
+
+  try {
+    if (run->parsed()) {
+      svc::RigRunRequest req;
+      try {
+        req.scenario = ehs::config::load_scenario(scenario_file);
+        ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &req.scenario);
+        if (noise) req.scenario.mutable_sensor()->set_noise_enabled(true);
+        svc::check_rig_against_scenario(rig, req.scenario, rig_file);
+      } catch (const ehs::config::ConfigError& e) {
+        std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
+        return svc::kExitConfig;
+      }
+      req.law = law;
+      req.rig = rig;
+      req.qos_file = qos_file;
+      req.bin_dir = svc::own_directory();
+      req.work_dir = make_work_dir(keep);
+      req.timeout_s = timeout_s;
+      svc::RigRunResult r;
+      try {
+        r = svc::run_rig(req);
+      } catch (const svc::RigFailure& e) {
+        std::cerr << "ehs-rig: run failed: " << e.what() << "\n  (files kept in " << req.work_dir
+                  << ")\n";
+        return svc::kExitFailure;
+      }
+      if (!out_file.empty()) {
+        std::ofstream out(out_file);
+        ehs::sim::TraceWriter writer(out);
+        for (const auto& s : r.samples) writer.write(s);
+        out.flush();
+        if (!out) throw std::runtime_error(out_file + ": write failed");
+      }
+      print_metrics(req.scenario.name(), law, r.metrics);
+      std::printf("%s clock, %zu samples in %.2f s wall time (%.0f samples/s)\n",
+                  rig.clock() == ehs::config::RigConfig::LOCKSTEP ? "lockstep" : "real-time",
+                  r.samples.size(), r.wall_time_s,
+                  static_cast<double>(r.samples.size()) / r.wall_time_s);
+      for (const auto& st : r.stats) std::printf("  %s\n", svc::describe(st).c_str());
+      if (!r.supervisor_detail.empty()) {
+        std::printf("  supervisor: %s\n", r.supervisor_detail.c_str());
+      }
+      if (keep.empty()) remove_work_dir(req.work_dir);
+      return svc::kExitOk;
+    }
+    if (table1->parsed()) {
+      const auto cases = ehs::sim::table1_cases(gains);
+      std::atomic<unsigned> next_domain{0};
+      const unsigned base = rig.domain_id();
+      const auto entries = ehs::sim::run_table1(
+          cases,
+          [&](const ehs::sim::Table1Case& c) {
+            svc::RigRunRequest req;
+            req.scenario = c.scenario;
+            req.law = c.law;
+            req.rig = rig;
+            req.rig.set_domain_id((base + next_domain++ % parallel) % (kMaxDomainId + 1));
+            req.qos_file = qos_file;
+            req.bin_dir = svc::own_directory();
+            req.work_dir = make_work_dir("");
+            req.timeout_s = timeout_s;
+            req.verbose = false;
+            const svc::RigRunResult r = svc::run_rig(req);
+            remove_work_dir(req.work_dir);
+            return r.metrics;
+          },
+          parallel);
+      if (json) {
+        ehs::sim::print_table1_json(std::cout, entries);
+      } else {
+        ehs::sim::print_table1(std::cout, entries);
+      }
+      return svc::kExitOk;
+    }
+  } catch (const ehs::config::ConfigError& e) {
+    std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
+    return svc::kExitConfig;
+  } catch (const std::exception& e) {
+    std::cerr << "ehs-rig: " << e.what() << "\n";
+    return svc::kExitFailure;
+  }
+  return svc::kExitOk;
+}

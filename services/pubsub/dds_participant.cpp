@@ -1,0 +1,127 @@
+#include "services/pubsub/dds_participant.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace ehs::services {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::Duration_t;
+
+// GUID prefix of `fast-discovery-server -i 0` (Fast DDS 2.9 convention).
+constexpr const char* kServerGuidPrefix = "44.53.00.5f.45.50.52.4f.53.49.4d.41";
+
+Duration_t seconds(double s) { return Duration_t(static_cast<long double>(s)); }
+
+dds::DomainParticipantFactory* factory_with_profiles(const std::string& qos_file) {
+  dds::DomainParticipantFactory* f = dds::DomainParticipantFactory::get_instance();
+  // Loading the same file twice is harmless; a missing or malformed one is not.
+  if (f->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load the QoS profile file " + qos_file +
+                   " (missing, or not a Fast DDS XML profile file)");
+  }
+  return f;
+}
+
+}  // namespace
+
+DdsParticipant::DdsParticipant(const config::RigConfig& rig, const std::string& qos_file,
+                               const std::string& name)
+    : rig_(rig) {
+  dds::DomainParticipantFactory* f = factory_with_profiles(qos_file);
+  dds::DomainParticipantQos pqos;
+  if (f->get_participant_qos_from_profile(kParticipantProfile, pqos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError(qos_file + ": no participant profile named " + kParticipantProfile);
+  }
+  pqos.name(name);
+  auto& disc = pqos.wire_protocol().builtin.discovery_config;
+  disc.leaseDuration = seconds(rig.timing().participant_lease_s());
+  disc.leaseDuration_announcementperiod = seconds(rig.timing().participant_announcement_s());
+
+  if (rig.transport() == config::RigConfig::UDP) {
+    pqos.transport().use_builtin_transports = false;
+    pqos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
+  if (rig.discovery().mode() == config::RigDiscovery::SERVER) {
+    disc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+    disc.discoveryServer_client_syncperiod = seconds(rig.discovery().client_sync_period_s());
+    eprosima::fastrtps::rtps::RemoteServerAttributes server;
+    server.ReadguidPrefix(kServerGuidPrefix);
+    eprosima::fastrtps::rtps::Locator_t locator;
+    eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, rig.discovery().server_address());
+    locator.port = rig.discovery().server_port();
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    disc.m_DiscoveryServers.push_back(server);
+  }
+
+  participant_ = f->create_participant(static_cast<dds::DomainId_t>(rig.domain_id()), pqos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create the DDS participant " + name + " on domain " +
+                   std::to_string(rig.domain_id()));
+  }
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    f->delete_participant(participant_);
+    throw DdsError("cannot create the DDS publisher/subscriber of " + name);
+  }
+}
+
+DdsParticipant::~DdsParticipant() {
+  // Handles (writers, readers) are deleted by their owners first.
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* DdsParticipant::topic(const std::string& name, dds::TypeSupport type) {
+  std::lock_guard<std::mutex> lock(topics_mu_);
+  const auto it = topics_.find(name);
+  if (it != topics_.end()) return it->second;
+  type.register_type(participant_);
+  dds::Topic* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
+  dds::DataWriterQos q;
+  if (publisher_->get_datawriter_qos_from_profile(writer_profile(kind), q) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError(std::string("the QoS profile file has no data_writer profile ") +
+                   writer_profile(kind));
+  }
+  if (kind == TopicKind::kLoop) {
+    const config::RigTiming& t = rig_.timing();
+    q.deadline().period = seconds(t.deadline_s());
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
+    q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
+  }
+  if (rig_.transport() == config::RigConfig::UDP) q.data_sharing().off();
+  return q;
+}
+
+dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
+  dds::DataReaderQos q;
+  if (subscriber_->get_datareader_qos_from_profile(reader_profile(kind), q) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError(std::string("the QoS profile file has no data_reader profile ") +
+                   reader_profile(kind));
+  }
+  if (kind == TopicKind::kLoop) {
+    const config::RigTiming& t = rig_.timing();
+    q.deadline().period = seconds(t.deadline_s());
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
+  }
+  if (rig_.transport() == config::RigConfig::UDP) q.data_sharing().off();
+  return q;
+}
+
+}  // namespace ehs::services

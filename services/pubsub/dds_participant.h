@@ -1,0 +1,191 @@
+#pragma once
+// The Fast DDS implementation of the pub/sub interface (publisher.h): one
+// participant per process, configured from the rig config (domain, transport,
+// discovery, participant lease) on top of the XML profile file, and typed
+// publishers and subscriptions whose QoS is the profile of their TopicKind
+// with the rig config's deadline and liveliness applied to loop topics.
+// Entities are owned here and by the returned handles, never raw.
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "idl/ehs_rig.pb.h"
+#include "services/pubsub/publisher.h"
+#include "services/pubsub/qos_profiles.h"
+#include "services/pubsub/topic_types.h"
+#include "services/timing/wall_clock.h"
+
+namespace ehs::services {
+
+// The middleware refused something (participant, profile file, entity).
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Keeps a subscription alive; destroying it deletes the reader.
+class Subscription {
+ public:
+  virtual ~Subscription() = default;
+  virtual int matched_writers() const = 0;
+};
+
+class DdsParticipant {
+ public:
+  // qos_file: resolved path of the XML profiles. Throws DdsError.
+  DdsParticipant(const config::RigConfig& rig, const std::string& qos_file,
+                 const std::string& name);
+  ~DdsParticipant();
+  DdsParticipant(const DdsParticipant&) = delete;
+  DdsParticipant& operator=(const DdsParticipant&) = delete;
+
+  template <class T>
+  std::unique_ptr<Publisher<T>> publisher(const std::string& topic, TopicKind kind);
+
+  template <class T>
+  std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
+                                          SampleHandler<T> handler, ReaderEvents events = {});
+
+ private:
+  template <class T>
+  class Writer;
+  template <class T>
+  class Reader;
+
+  eprosima::fastdds::dds::Topic* topic(const std::string& name,
+                                       eprosima::fastdds::dds::TypeSupport type);
+  eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind) const;
+
+  config::RigConfig rig_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mu_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+// ---------------------------------------------------------------------------
+
+template <class T>
+class DdsParticipant::Writer final : public Publisher<T>,
+                                     public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  Writer(eprosima::fastdds::dds::Publisher* pub, eprosima::fastdds::dds::Topic* topic,
+         const eprosima::fastdds::dds::DataWriterQos& qos)
+      : pub_(pub) {
+    writer_ = pub_->create_datawriter(topic, qos, this);
+    if (writer_ == nullptr) {
+      throw DdsError("cannot create the writer of " + topic->get_name());
+    }
+  }
+  ~Writer() override {
+    // Reliable state topics: give readers a moment to get the last samples.
+    writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
+    pub_->delete_datawriter(writer_);
+  }
+  void publish(const T& sample) override { writer_->write(const_cast<T*>(&sample)); }
+  int matched_readers() const override { return matched_.load(); }
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
+    matched_.store(s.current_count);
+  }
+
+ private:
+  eprosima::fastdds::dds::Publisher* pub_;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_{0};
+};
+
+template <class T>
+class DdsParticipant::Reader final : public Subscription,
+                                     public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  Reader(eprosima::fastdds::dds::Subscriber* sub, eprosima::fastdds::dds::Topic* topic,
+         const eprosima::fastdds::dds::DataReaderQos& qos, SampleHandler<T> handler,
+         ReaderEvents events)
+      : sub_(sub), handler_(std::move(handler)), events_(std::move(events)) {
+    reader_ = sub_->create_datareader(topic, qos, this);
+    if (reader_ == nullptr) {
+      throw DdsError("cannot create the reader of " + topic->get_name());
+    }
+  }
+  ~Reader() override {
+    reader_->set_listener(nullptr);
+    sub_->delete_datareader(reader_);
+  }
+  int matched_writers() const override { return matched_.load(); }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    // Local: Fast DDS may call from more than one reception thread.
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) handler_(sample, wall_clock_ns());
+    }
+  }
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
+    if (!events_.on_liveliness) return;
+    if (s.alive_count_change > 0) events_.on_liveliness(true, wall_clock_ns());
+    if (s.alive_count == 0 && s.not_alive_count_change > 0) {
+      events_.on_liveliness(false, wall_clock_ns());
+    }
+  }
+  void on_requested_deadline_missed(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& s) override {
+    if (events_.on_deadline_missed) {
+      events_.on_deadline_missed(static_cast<std::uint64_t>(s.total_count), wall_clock_ns());
+    }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
+    matched_.store(s.current_count);
+    if (events_.on_matched) events_.on_matched(s.current_count, wall_clock_ns());
+  }
+
+ private:
+  eprosima::fastdds::dds::Subscriber* sub_;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  SampleHandler<T> handler_;
+  ReaderEvents events_;
+  std::atomic<int> matched_{0};
+};
+
+template <class T>
+std::unique_ptr<Publisher<T>> DdsParticipant::publisher(const std::string& name, TopicKind kind) {
+  using PubSub = typename TopicType<T>::PubSub;
+  eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+  return std::make_unique<Writer<T>>(publisher_, t, writer_qos(kind));
+}
+
+template <class T>
+std::unique_ptr<Subscription> DdsParticipant::subscribe(const std::string& name, TopicKind kind,
+                                                        SampleHandler<T> handler,
+                                                        ReaderEvents events) {
+  using PubSub = typename TopicType<T>::PubSub;
+  eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+  return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind), std::move(handler),
+                                     std::move(events));
+}
+
+}  // namespace ehs::services
