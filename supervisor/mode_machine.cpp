@@ -1,6 +1,8 @@
 #include "supervisor/mode_machine.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <stdexcept>
 
 #include "supervisor/time_text.h"
@@ -38,11 +40,42 @@ struct Match {
   Guard failed_guard = Guard::kNone; // the guard of the last such row, when none fired
 };
 
+// The rows of each (mode, event), in table order, as a linked list built at
+// compile time: find_row visits only those rows, in the order a full scan
+// of kTransitions would, so the first match is the same row.
+constexpr std::size_t kEventCount = static_cast<std::size_t>(Event::kForceRun) + 1;
+constexpr std::uint8_t kNoRow = 0xff;
+static_assert(kTransitions.size() < kNoRow, "row indices must fit in std::uint8_t");
+
+struct RowIndex {
+  std::array<std::array<std::uint8_t, kEventCount>, static_cast<std::size_t>(kModeCount)> first{};
+  std::array<std::uint8_t, kTransitions.size()> next{};
+};
+
+constexpr RowIndex make_row_index() {
+  RowIndex ix;
+  for (auto& by_event : ix.first) {
+    for (auto& f : by_event) f = kNoRow;
+  }
+  // Backwards, so each row is pushed in front of the later rows of its pair.
+  for (std::size_t i = kTransitions.size(); i-- > 0;) {
+    const Transition& row = kTransitions[i];
+    std::uint8_t& head =
+        ix.first[static_cast<std::size_t>(row.from)][static_cast<std::size_t>(row.event)];
+    ix.next[i] = head;
+    head = static_cast<std::uint8_t>(i);
+  }
+  return ix;
+}
+
+constexpr RowIndex kRowIndex = make_row_index();
+
 Match find_row(Mode mode, Event event, const MachineInputs& in, const ModeCommand* cmd) {
   Match m;
-  for (std::size_t i = 0; i < kTransitions.size(); ++i) {
+  for (std::size_t i = kRowIndex.first[static_cast<std::size_t>(mode)]
+                                      [static_cast<std::size_t>(event)];
+       i != kNoRow; i = kRowIndex.next[i]) {
     const Transition& row = kTransitions[i];
-    if (row.from != mode || row.event != event) continue;
     m.any_row = true;
     if (guard_holds(row.guard, in, cmd)) {
       m.index = i;
@@ -88,11 +121,11 @@ FaultCause cause_of(Event event) {
   }
 }
 
-// Applies row `index`; returns the text of an accepted ack.
-std::string apply(MachineStep& out, std::size_t index, Event event, const MachineInputs& in,
-                  const ModeCommand* cmd, const std::string& forced_law = {}) {
+// Applies row `index` to s; returns the text of an accepted ack.
+std::string apply(MachineState& s, MachineEffects& out, std::size_t index, Event event,
+                  const MachineInputs& in, const ModeCommand* cmd,
+                  const std::string& forced_law = {}) {
   const Transition& row = kTransitions[index];
-  MachineState& s = out.next;
   out.fired.push_back(index);
   const std::string what = event_text(event, in, cmd, forced_law) + " at " + time_text(in.t);
   std::string ack_text;
@@ -195,6 +228,12 @@ const std::vector<std::string>& built_in_laws() {
 MachineStep step(const MachineState& state, const MachineInputs& in) {
   MachineStep out;
   out.next = state;
+  static_cast<MachineEffects&>(out) = advance(out.next, in);
+  return out;
+}
+
+MachineEffects advance(MachineState& state, const MachineInputs& in) {
+  MachineEffects out;
 
   // Conditions first, in the order of the Event enum.
   Event conditions[4];
@@ -205,26 +244,26 @@ MachineStep step(const MachineState& state, const MachineInputs& in) {
   if (in.missed == MissEscalation::kHold) conditions[n++] = Event::kRequestsMissedHold;
   if (in.measurement_valid) conditions[n++] = Event::kMeasurementValid;
   for (int i = 0; i < n; ++i) {
-    const Match m = find_row(out.next.mode, conditions[i], in, nullptr);
-    if (m.index) apply(out, *m.index, conditions[i], in, nullptr);
+    const Match m = find_row(state.mode, conditions[i], in, nullptr);
+    if (m.index) apply(state, out, *m.index, conditions[i], in, nullptr);
   }
 
   if (in.command) {
     const ModeCommand& cmd = *in.command;
     const Event event = command_event(cmd.kind);
-    const Match m = find_row(out.next.mode, event, in, &cmd);
+    const Match m = find_row(state.mode, event, in, &cmd);
     CommandAck ack;
     ack.request_id = cmd.request_id;
     ack.kind = cmd.kind;
     ack.t = in.t;
     if (m.index) {
       ack.accepted = true;
-      ack.reason = apply(out, *m.index, event, in, &cmd);
+      ack.reason = apply(state, out, *m.index, event, in, &cmd);
     } else {
       ack.accepted = false;
-      ack.reason = rejection(out.next, cmd, in, m);
+      ack.reason = rejection(state, cmd, in, m);
     }
-    ack.mode_after = out.next.mode;
+    ack.mode_after = state.mode;
     out.ack = std::move(ack);
   }
   return out;
@@ -240,7 +279,7 @@ MachineStep force_run(const MachineState& state, const std::string& law, double 
   }
   MachineStep out;
   out.next = state;
-  apply(out, *m.index, Event::kForceRun, in, nullptr, law);
+  apply(out.next, out, *m.index, Event::kForceRun, in, nullptr, law);
   return out;
 }
 

@@ -42,8 +42,8 @@ struct MachineInputs {
   const std::vector<std::string>* known_laws = nullptr;
 };
 
-struct MachineStep {
-  MachineState next;
+// What a step did besides changing the state.
+struct MachineEffects {
   std::optional<CommandAck> ack;
   std::vector<std::size_t> fired;        // indices into kTransitions, in order
   bool entered_safe_state = false;       // a row with kEnterSafeState or kLatchFault fired
@@ -51,10 +51,19 @@ struct MachineStep {
   std::optional<FaultRecord> new_fault;  // latched in this step (fault or estop)
 };
 
+struct MachineStep : MachineEffects {
+  MachineState next;
+};
+
 // "pid", "drc", "narc": the laws of controller/control_law_factory.h.
 const std::vector<std::string>& built_in_laws();
 
 MachineStep step(const MachineState& state, const MachineInputs& in);
+
+// step() in place: `state` becomes the next state. The state (and its strings)
+// changes only when a row fires, so a step that fires none copies nothing:
+// the Supervisor's steady RUNNING step uses this to stay allocation-free.
+MachineEffects advance(MachineState& state, const MachineInputs& in);
 
 // The kForceRun row (INIT -> RUNNING with `law`) for the in-process simulator.
 // Throws std::logic_error when the table has no such row from state.mode.

@@ -54,6 +54,7 @@ void Supervisor::force_running(std::string law) {
   }
   MachineStep ms = force_run(state_, law, last_t_.value_or(0.0));
   state_ = std::move(ms.next);
+  out_text_stale_ = true;
   misses_.reset();
 }
 
@@ -99,15 +100,22 @@ LimitedValue Supervisor::limit_request(double u_ma, double dt_s) {
   return {v.u_ma, slewed.limited || v.limited};
 }
 
-SupervisorOutput Supervisor::step(const SupervisorInput& in) {
+const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   if (!std::isfinite(in.t)) throw std::invalid_argument("Supervisor::step: t is not finite");
   if (last_t_ && in.t < *last_t_) {
     throw std::invalid_argument("Supervisor::step: t went back from " + time_text(*last_t_) +
                                 " to " + time_text(in.t));
   }
   ++counters_.steps;
-  SupervisorOutput out;
+  // out_ is reused: every field below is set for this step (the strings at
+  // the end, only when they changed).
+  SupervisorOutput& out = out_;
   out.t = in.t;
+  out.u_ma = 0.0;
+  out.requested_u_ma = 0.0;
+  out.limited = false;
+  out.source = CommandSource::kIdle;
+  out.request_rejected.reset();
 
   // 1. Validate what arrived.
   if (in.measurement) {
@@ -155,8 +163,8 @@ SupervisorOutput Supervisor::step(const SupervisorInput& in) {
   if (in.command && !requests_fresh) mi.requests_detail = requests_detail(in.t);
   mi.command = in.command;
   mi.known_laws = &laws_;
-  MachineStep ms = supervisor::step(state_, mi);
-  state_ = std::move(ms.next);
+  MachineEffects ms = advance(state_, mi);
+  if (!ms.fired.empty()) out_text_stale_ = true;
   if (ms.ack) ++(ms.ack->accepted ? counters_.commands_accepted : counters_.commands_rejected);
   if (ms.new_fault) ++counters_.faults_latched;
   if (ms.started_running) {
@@ -224,11 +232,18 @@ SupervisorOutput Supervisor::step(const SupervisorInput& in) {
   last_t_ = in.t;
   last_u_ma_ = out.u_ma;
   out.mode = state_.mode;
-  out.active_law = state_.active_law;
   out.ack = std::move(ms.ack);
   out.new_fault = std::move(ms.new_fault);
-  out.fault_reason = state_.latched ? state_.latched->detail : std::string();
-  out.mode_reason = state_.mode_reason;
+  if (out_text_stale_) {
+    out.active_law = state_.active_law;
+    if (state_.latched) {
+      out.fault_reason = state_.latched->detail;
+    } else {
+      out.fault_reason.clear();
+    }
+    out.mode_reason = state_.mode_reason;
+    out_text_stale_ = false;
+  }
   out.consecutive_misses = misses_.consecutive();
   out.counters = counters_;
   return out;

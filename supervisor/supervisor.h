@@ -48,7 +48,11 @@ class Supervisor {
 
   // Throws std::invalid_argument when in.t is not finite or goes back in time
   // (a caller bug, never a property of the remote data).
-  SupervisorOutput step(const SupervisorInput& in);
+  // The output lives in the Supervisor and is overwritten by the next step():
+  // copy it to keep it. Reusing it is what keeps the steady step (RUNNING,
+  // fresh requests, no command) free of allocations: its strings are copied
+  // only in a step whose mode machine fired a row.
+  const SupervisorOutput& step(const SupervisorInput& in);
 
   // For the in-process simulator: INIT -> RUNNING with `law`, without
   // commands. Throws std::invalid_argument for an unknown law and
@@ -85,6 +89,9 @@ class Supervisor {
   bool degraded_ = false;                  // RUNNING past the tolerated misses
   std::optional<double> last_t_;
   double last_u_ma_ = 0.0;
+
+  SupervisorOutput out_;
+  bool out_text_stale_ = true;  // state_'s strings changed since out_ copied them
 };
 
 }  // namespace ehs::supervisor

@@ -9,3 +9,9 @@ ehs_add_test(supervisor_test
   LABELS unit)
 # The docs test compares docs/supervisor.md with the declared table.
 target_compile_definitions(supervisor_test PRIVATE EHS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+# Its own executable: it replaces the global operator new to count allocations.
+ehs_add_test(supervisor_steady_step_test
+  SOURCES supervisor_steady_step_test.cpp
+  LIBS ehs_supervisor
+  LABELS unit)
