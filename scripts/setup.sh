@@ -8,7 +8,7 @@ PACKAGES=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # core libraries
-  libeigen3-dev libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev
+  libeigen3-dev libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev zlib1g-dev
   libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev

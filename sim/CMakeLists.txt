@@ -5,5 +5,7 @@ target_link_libraries(ehs_sim_core PUBLIC ehs_plant_sim ehs_controller ehs_super
   PRIVATE ehs_warnings)
 
 add_executable(ehs-sim ehs_sim_main.cpp)
-target_link_libraries(ehs-sim PRIVATE ehs_sim_core CLI11::CLI11 ehs_warnings)
+target_link_libraries(ehs-sim PRIVATE ehs_sim_core ehs_sim_recording ehs_report_core CLI11::CLI11
+  ehs_warnings)
+target_compile_definitions(ehs-sim PRIVATE EHS_VERSION="${PROJECT_VERSION}")
 install(TARGETS ehs-sim RUNTIME DESTINATION bin)

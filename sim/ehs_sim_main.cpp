@@ -1,11 +1,15 @@
 // ehs-sim: the in-process simulator. Fast, deterministic, for design work,
 // sweeps and tests (docs/architecture.md, "one idea", way 1).
 //
-//   ehs-sim table1 [--gains PRESET] [--json] [--threads N]
+//   ehs-sim table1 [--gains PRESET] [--json] [--threads N] [--record-dir DIR]
 //   ehs-sim run --scenario FILE --controller NAME [--gains PRESET] [--noise] --out trace.csv
+//              [--record FILE]
 //   ehs-sim open-loop --input u.csv [--scenario FILE] --out trace.csv
 
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -17,6 +21,10 @@
 #include "config/config_loader.h"
 #include "controller/control_law_factory.h"
 #include "plant_sim/open_loop.h"
+#include "recording/record_writer.h"
+#include "recording/recording.h"
+#include "recording/report/figures.h"
+#include "recording/sim_recorder.h"
 #include "sim/closed_loop.h"
 #include "sim/table1.h"
 #include "sim/trace_writer.h"
@@ -30,6 +38,52 @@ std::ofstream open_output(const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
   return out;
+}
+
+ehs::recording::SimRunInfo run_info(const std::string& gains) {
+  ehs::recording::SimRunInfo info;
+  info.software_version = EHS_VERSION;
+  info.start_time_unix_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                std::chrono::system_clock::now().time_since_epoch())
+                                .count();
+  info.gains_preset = gains;
+  return info;
+}
+
+// A recorder for one run, closed (and its errors raised) by finish().
+class RunRecording {
+ public:
+  RunRecording(const std::string& path, const ehs::config::Scenario& scenario,
+               const std::string& law, const ehs::recording::SimRunInfo& info)
+      : writer_(path, ehs::recording::sim_header(scenario, law, info)),
+        recorder_(writer_, scenario, law) {}
+  ehs::sim::SampleCallback callback() { return recorder_.callback(); }
+  void finish() { writer_.close(); }
+
+ private:
+  ehs::recording::RecordWriter writer_;
+  ehs::recording::SimRecorder recorder_;
+};
+
+// Recordings of Table 1 and its figures: one comparison of PID, DRC and NARC
+// per condition and noise case, and the full figure set of each NARC run.
+void write_table1_figures(const std::vector<ehs::sim::Table1Case>& cases,
+                          const std::vector<std::string>& files, const std::string& dir) {
+  namespace report = ehs::recording::report;
+  const report::PlotScript plot = report::default_plot_script();
+  for (const bool noisy : {false, true}) {
+    for (int condition = 1; condition <= 3; ++condition) {
+      std::vector<ehs::recording::Recording> runs;
+      std::string stem;
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (cases[i].noisy != noisy || cases[i].condition != condition) continue;
+        runs.push_back(ehs::recording::read_recording(files[i]));
+        stem = cases[i].scenario.name() + (noisy ? "_noise" : "");
+        if (cases[i].law == "narc") report::plot_recording(plot, runs.back(), dir + "/" + stem + "_narc", {});
+      }
+      report::plot_comparison(plot, runs, {}, dir + "/" + stem + "_compare.png", {});
+    }
+  }
 }
 
 void print_metrics(const ehs::sim::RunResult& r) {
@@ -55,6 +109,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   table1->add_flag("--json", json, "Print JSON instead of the table");
   table1->add_option("--threads", threads, "Worker threads (0 = one per core)")->capture_default_str();
+  std::string record_dir;
+  table1->add_option("--record-dir", record_dir,
+                     "Write each case's recording and the figures (PNG) into this directory");
 
   std::string scenario_file = "condition1_nominal.pbtxt";
   std::string law = "narc";
@@ -72,6 +129,8 @@ int main(int argc, char** argv) {
                   "Scenario fields in text format merged on top, e.g. "
                   "'controller { narc { eta3: 4.6e-3 } }' (repeatable)");
   run->add_option("--out", out_file, "Trace CSV to write")->required();
+  std::string record_file;
+  run->add_option("--record", record_file, "Also write a recording (for ehs-report)");
 
   std::string input_file;
   auto* open_loop = app.add_subcommand("open-loop", "Drive the plant with a valve-current CSV (t, u)");
@@ -85,12 +144,29 @@ int main(int argc, char** argv) {
   try {
     if (table1->parsed()) {
       const auto cases = ehs::sim::table1_cases(gains);
+      std::vector<std::string> files;
+      if (!record_dir.empty()) {
+        std::filesystem::create_directories(record_dir);
+        for (const auto& c : cases) {
+          files.push_back(record_dir + "/" + c.scenario.name() + "_" + c.law +
+                          (c.noisy ? "_noise" : "") + ".ehsrec");
+        }
+      }
+      const auto info = run_info(gains);
       const auto entries = ehs::sim::run_table1(
           cases,
-          [](const ehs::sim::Table1Case& c) {
-            return ehs::sim::run_closed_loop(c.scenario, c.law).metrics;
+          [&](const ehs::sim::Table1Case& c) {
+            if (record_dir.empty()) return ehs::sim::run_closed_loop(c.scenario, c.law).metrics;
+            const std::size_t i = static_cast<std::size_t>(&c - cases.data());
+            RunRecording rec(files[i], c.scenario, c.law, info);
+            ehs::sim::RunOptions options;
+            options.on_sample = rec.callback();
+            const auto metrics = ehs::sim::run_closed_loop(c.scenario, c.law, options).metrics;
+            rec.finish();
+            return metrics;
           },
           threads);
+      if (!record_dir.empty()) write_table1_figures(cases, files, record_dir);
       if (json) {
         ehs::sim::print_table1_json(std::cout, entries);
       } else {
@@ -110,9 +186,19 @@ int main(int argc, char** argv) {
       }
       auto out = open_output(out_file);
       ehs::sim::TraceWriter writer(out);
+      std::unique_ptr<RunRecording> rec;
+      ehs::sim::SampleCallback record;
+      if (!record_file.empty()) {
+        rec = std::make_unique<RunRecording>(record_file, scenario, law, run_info(gains));
+        record = rec->callback();
+      }
       ehs::sim::RunOptions options;
-      options.on_sample = [&writer](const ehs::sim::LoopSample& s) { writer.write(s); };
+      options.on_sample = [&writer, &record](const ehs::sim::LoopSample& s) {
+        writer.write(s);
+        if (record) record(s);
+      };
       const auto result = ehs::sim::run_closed_loop(scenario, law, options);
+      if (rec) rec->finish();
       out.flush();
       if (!out) throw std::runtime_error(out_file + ": write failed");
       print_metrics(result);

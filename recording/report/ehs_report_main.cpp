@@ -27,6 +27,7 @@
 #include "recording/recording_error.h"
 #include "recording/report/csv_export.h"
 #include "recording/report/event_log.h"
+#include "recording/report/figures.h"
 #include "recording/report/plot_data.h"
 #include "recording/report/plot_runner.h"
 #include "recording/report/recording_metrics.h"
@@ -39,8 +40,8 @@ namespace report = ehs::recording::report;
 
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
-constexpr int kDefaultWidthPx = 1200;
-constexpr int kDefaultHeightPx = 800;
+constexpr int kDefaultWidthPx = report::FigureSize::kDefaultWidthPx;
+constexpr int kDefaultHeightPx = report::FigureSize::kDefaultHeightPx;
 constexpr int kMinSizePx = 100;
 constexpr int kMaxSizePx = 10000;
 
@@ -49,12 +50,6 @@ rec::Recording load(const std::string& path) {
   rec::Recording r = rec::read_recording(path);
   if (!r.warning.empty()) std::cerr << "ehs-report: warning: " << r.warning << "\n";
   return r;
-}
-
-std::string label_of(const rec::Recording& r) {
-  if (!r.header.label().empty()) return r.header.label();
-  if (!r.header.controller().empty()) return r.header.controller();
-  return std::filesystem::path(r.path).filename().string();
 }
 
 std::string json_number(double v) {
@@ -85,7 +80,7 @@ void print_metrics(const rec::Recording& r, const report::RecordingMetrics& rm,
   const char* position = rm.true_position ? "truth" : "sensor";
   const char* current = rm.applied_current ? "applied" : "requested";
   if (json) {
-    std::cout << "{\"file\": " << json_string(r.path) << ", \"label\": " << json_string(label_of(r))
+    std::cout << "{\"file\": " << json_string(r.path) << ", \"label\": " << json_string(report::label_of(r))
               << ", \"samples\": " << m.samples
               << ", \"max_error_mm\": " << json_number(m.max_error_mm)
               << ", \"mean_error_mm\": " << json_number(m.mean_error_mm)
@@ -99,7 +94,7 @@ void print_metrics(const rec::Recording& r, const report::RecordingMetrics& rm,
   }
   std::printf("%s (%s): M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after %g s = %.4f mm, "
               "max|u| = %.3f mA, saturated = %.2f %%\n",
-              r.path.c_str(), label_of(r).c_str(), m.max_error_mm, m.mean_error_mm,
+              r.path.c_str(), report::label_of(r).c_str(), m.max_error_mm, m.mean_error_mm,
               m.phase_lag_deg, settle_time_s, m.max_error_after_settle_mm, m.max_abs_u_ma,
               m.saturated_percent);
   std::printf("  %llu samples; x1 from the %s; u %s", static_cast<unsigned long long>(m.samples),
@@ -114,31 +109,6 @@ void print_metrics(const rec::Recording& r, const report::RecordingMetrics& rm,
   }
   std::printf("\n");
 }
-
-// A scratch directory for the CSV files handed to the plot script.
-class ScratchDir {
- public:
-  ScratchDir() {
-    const char* tmp = std::getenv("TMPDIR");
-    std::string tmpl = std::string(tmp != nullptr ? tmp : "/tmp") + "/ehs-report.XXXXXX";
-    if (::mkdtemp(tmpl.data()) == nullptr) {
-      throw std::runtime_error("cannot create a scratch directory " + tmpl);
-    }
-    path_ = tmpl;
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-  ScratchDir(ScratchDir&&) = delete;
-  ScratchDir& operator=(ScratchDir&&) = delete;
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
 
 template <typename Writer>
 void write_file(const std::string& path, Writer&& writer) {
@@ -165,8 +135,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> labels;
   int width = kDefaultWidthPx;
   int height = kDefaultHeightPx;
-  report::PlotScript plot;
-  plot.script = EHS_REPORT_PLOT_SCRIPT;
+  report::PlotScript plot = report::default_plot_script();
 
   auto* metrics = app.add_subcommand("metrics", "Table 1 metrics (M, mu, phi) of the run");
   metrics->add_option("FILE", file, "Recording")->required();
@@ -240,34 +209,16 @@ int main(int argc, char** argv) {
       }
       std::cerr << "ehs-report: " << rows << " '" << topic << "' records written\n";
     } else if (plot_cmd->parsed()) {
-      const auto r = load(file);
-      ScratchDir tmp;
-      write_file(tmp.file("series.csv"), [&](std::ostream& o) { report::write_plot_series(r, o); });
-      write_file(tmp.file("params.csv"), [&](std::ostream& o) { report::write_parameter_table(r, o); });
-      write_file(tmp.file("latency.csv"), [&](std::ostream& o) { report::write_loop_latencies(r, o); });
-      std::filesystem::create_directories(out_dir);
-      report::run_plot_script(plot, {"plot", "--series", tmp.file("series.csv"), "--params",
-                                     tmp.file("params.csv"), "--latency", tmp.file("latency.csv"),
-                                     "--out-dir", out_dir, "--width", std::to_string(width),
-                                     "--height", std::to_string(height), "--title", label_of(r)});
+      report::plot_recording(plot, load(file), out_dir, {width, height});
     } else if (compare->parsed()) {
       if (!labels.empty() && labels.size() != files.size()) {
         std::cerr << "ehs-report: compare: " << labels.size() << " labels for " << files.size()
                   << " files; give one --label per file or none\n";
         return kExitUsage;
       }
-      ScratchDir tmp;
-      std::vector<std::string> args = {"compare", "--out", out_file, "--width",
-                                       std::to_string(width), "--height", std::to_string(height)};
-      for (std::size_t i = 0; i < files.size(); ++i) {
-        const auto r = load(files[i]);
-        const std::string series = tmp.file("series" + std::to_string(i) + ".csv");
-        write_file(series, [&](std::ostream& o) { report::write_plot_series(r, o); });
-        args.insert(args.end(), {"--series", series, "--label", labels.empty() ? label_of(r) : labels[i]});
-      }
-      const auto parent = std::filesystem::path(out_file).parent_path();
-      if (!parent.empty()) std::filesystem::create_directories(parent);
-      report::run_plot_script(plot, args);
+      std::vector<rec::Recording> runs;
+      for (const auto& f : files) runs.push_back(load(f));
+      report::plot_comparison(plot, runs, labels, out_file, {width, height});
     }
   } catch (const rec::RecordingError& e) {
     std::cerr << "ehs-report: " << e.what() << "\n";

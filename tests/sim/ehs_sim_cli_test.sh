@@ -2,6 +2,7 @@
 # ehs-sim through its real command line: outputs, exit codes, error messages.
 set -u
 sim="$1"
+report="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
@@ -48,6 +49,12 @@ check "open-loop runs" "[ $rc -eq 0 ] && [ \$(wc -l < '$tmp/ol.csv') -gt 100 ]"
 printf 't,u\n0,0\n0.5,abc\n' >"$tmp/badu.csv"
 "$sim" open-loop --input "$tmp/badu.csv" --out "$tmp/ol.csv" 2>"$tmp/err"; rc=$?
 check "bad valve CSV fails naming file and line" "[ $rc -ne 0 ] && grep -q 'badu.csv:3' '$tmp/err'"
+
+"$sim" run --scenario condition2_sudden_load.pbtxt --controller drc --out "$tmp/r.csv" --record "$tmp/r.ehsrec" >"$tmp/run.txt"
+"$report" metrics "$tmp/r.ehsrec" >"$tmp/rep.txt"
+mu_run=$(sed -E 's/.*mu = ([0-9.]+) mm.*/\1/' "$tmp/run.txt")
+mu_rec=$(head -1 "$tmp/rep.txt" | sed -E 's/.*mu = ([0-9.]+) mm.*/\1/')
+check "run --record writes a recording whose metrics equal the run's" "[ -n '$mu_run' ] && [ '$mu_run' = '$mu_rec' ]"
 
 [ $fail -eq 0 ] && echo "all ehs-sim CLI checks passed"
 exit $fail
