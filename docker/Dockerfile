@@ -1,6 +1,6 @@
 # EHS Rig: one image for every process of the rig (docs/containers.md).
 #
-#   docker build -f docker/Dockerfile -t ehs-rig .        (from the repository root)
+#   docker build --force-rm -f docker/Dockerfile -t ehs-rig:latest .   (from the repository root)
 #
 # A standard Dockerfile: online it pulls debian:bookworm(-slim); offline (no
 # registry, air-gapped plant networks) run scripts/build-base-image.sh once,

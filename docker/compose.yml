@@ -100,9 +100,11 @@ services:
       filter: {condition: service_healthy}
 
 networks:
-  # Private: the loop needs no route out, and nothing outside reaches it.
-  rig:
-    internal: true
+  # The project's own bridge: no port is published, so nothing outside reaches
+  # the loop. Not `internal: true`: an internal network gives the containers no
+  # default route, so sending to the SPDP multicast group fails and nothing
+  # is ever discovered.
+  rig: {}
 
 volumes:
   # Run records (CSV) of the plant and the controller, owned by the image's

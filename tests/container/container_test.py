@@ -56,7 +56,7 @@ def ensure_base_images(args):
 
 def build_image(args):
     argv = ["docker", "build", "-f", os.path.join(args.source_dir, "docker", "Dockerfile"),
-            "-t", args.image]
+            "--force-rm", "-t", args.image]
     network = os.environ.get("EHS_DOCKER_BUILD_NETWORK")
     if network:
         argv += ["--network", network]
