@@ -152,6 +152,8 @@ struct Checker {
 
 std::int64_t to_ns(double seconds) { return static_cast<std::int64_t>(std::llround(seconds * 1e9)); }
 
+std::string seconds_text(double seconds) { return fmt(seconds) + " s"; }
+
 config::RigConfig load_rig_config(const std::string& path) {
   const std::string resolved = config::resolve_config_path(path);
   config::RigConfig rig;

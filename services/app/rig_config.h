@@ -28,5 +28,7 @@ inline constexpr const char* kDefaultRigFile = "rig/lockstep.pbtxt";
 
 // Seconds to integer nanoseconds (config values are seconds).
 std::int64_t to_ns(double seconds);
+// "10 s", "0.05 s": a duration for messages.
+std::string seconds_text(double seconds);
 
 }  // namespace ehs::services

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +31,7 @@ constexpr std::chrono::milliseconds kStopGrace{5000};
 constexpr std::chrono::milliseconds kFinalReportWait{300};
 constexpr double kTimeoutMarginS = 30.0;
 constexpr std::size_t kLogTailLines = 8;
+constexpr const char* kDiscoveryServer = "fast-discovery-server";
 
 void write_text(const std::string& path, const google::protobuf::Message& m) {
   std::string text;
@@ -140,8 +142,8 @@ RigRunResult run_rig(const RigRunRequest& req) {
   };
   const config::RigDiscovery& disc = req.rig.discovery();
   if (disc.mode() == config::RigDiscovery::SERVER && disc.launch_server()) {
-    start("fast-discovery-server",
-          {"fast-discovery-server", "-i", "0", "-l", disc.server_address(), "-p",
+    start(kDiscoveryServer,
+          {kDiscoveryServer, "-i", "0", "-l", disc.server_address(), "-p",
            std::to_string(disc.server_port())});
   }
   const std::vector<std::string> common = {"--scenario", scenario_file, "--rig", rig_file, "--qos",
@@ -172,8 +174,14 @@ RigRunResult run_rig(const RigRunRequest& req) {
         if (st.state() == msg::LIFECYCLE_FAILED) text += "; " + name + " reported: " + st.detail().to_string();
       }
     }
-    if (who) text += "\n  last lines of " + who->name() + ".log:" + log_tail(req.work_dir + "/" + who->name() + ".log");
-    for (auto& c : children) c->stop(kStopGrace);
+    if (who) {
+      text += "\n  last lines of " + who->name() + ".log:" +
+              log_tail(req.work_dir + "/" + who->name() + ".log");
+    }
+    // Let the survivors react first (the supervisor's safe state, the plant's
+    // record of it) for one participant lease, then stop them.
+    std::this_thread::sleep_for(std::chrono::duration<double>(req.rig.timing().participant_lease_s()));
+    for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop(kStopGrace);
     throw RigFailure(text);
   };
   bool all_active = false;
@@ -209,11 +217,17 @@ RigRunResult run_rig(const RigRunRequest& req) {
          &plant);
   }
   // The scenario is complete: stop the others cleanly (SIGTERM: safe state, final reports).
+  // Reverse start order: the discovery server (if any) goes last. It has no
+  // SIGTERM handler, so ending by that signal is its clean stop.
   std::string unclean;
-  for (auto& c : children) {
-    if (c.get() == &plant) continue;
-    c->stop(kStopGrace);
-    if (!c->exited_ok()) unclean += " " + c->name() + " " + c->describe() + ";";
+  for (auto it = children.rbegin(); it != children.rend(); ++it) {
+    ChildProcess& c = **it;
+    if (&c == &plant) continue;
+    c.stop(kStopGrace);
+    const bool server = c.name() == kDiscoveryServer;
+    const bool clean = c.exited_ok() || (server && WIFSIGNALED(c.status()) &&
+                                         WTERMSIG(c.status()) == SIGTERM);
+    if (!clean) unclean += " " + c.name() + " " + c.describe() + ";";
   }
   if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
   std::this_thread::sleep_for(kFinalReportWait);

@@ -53,7 +53,7 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   report.stats(st);
   if (timed_out) {
     const std::string what = "no ehs/sensor_sample within " +
-                             std::to_string(c.rig.timing().startup_timeout_s()) + " s";
+                             seconds_text(c.rig.timing().startup_timeout_s());
     log_line(kName, what);
     report.state(msg::LIFECYCLE_FAILED, what);
     return kExitStartupTimeout;

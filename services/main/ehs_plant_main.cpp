@@ -64,8 +64,8 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
     const std::int64_t now = wall_clock_ns();
     if (now - t_activate > s.startup_ns) {
       const std::string what = "no ehs/valve_command for sample 0 within " +
-                               std::to_string(c.rig.timing().startup_timeout_s()) +
-                               " s (readers of ehs/sensor_sample matched: " +
+                               seconds_text(c.rig.timing().startup_timeout_s()) +
+                               " (readers of ehs/sensor_sample matched: " +
                                std::to_string(sensor_out->matched_readers()) +
                                ", writers of ehs/valve_command matched: " +
                                std::to_string(commands->matched_writers()) + ")";

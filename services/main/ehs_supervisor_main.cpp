@@ -73,7 +73,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   report.stats(node.sensor_stats(now, true));
   if (timed_out) {
     const std::string what = "no ehs/sensor_sample or ehs/valve_request within " +
-                             std::to_string(c.rig.timing().startup_timeout_s()) + " s";
+                             seconds_text(c.rig.timing().startup_timeout_s());
     log_line(kName, what);
     report.state(msg::LIFECYCLE_FAILED, what);
     return kExitStartupTimeout;

@@ -39,7 +39,7 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   if (a == Arrival::kStale) return;
   if (a == Arrival::kDuplicate) {
     if (last_ && last_->stamp().seq() == m.stamp().seq()) {
-      last_->stamp().publish_time_ns(now_ns);
+      last_->stamp(answer_stamp(m.stamp(), now_ns));  // the repeat's age, not the first one's
       out_.publish(*last_);
     }
     return;

@@ -16,6 +16,8 @@ PlantNode::PlantNode(const config::Scenario& scenario, const LoopSettings& setti
 }
 
 void PlantNode::publish_current(std::int64_t now_ns) {
+  // A re-send is a fresh publication: its age counts from now.
+  current_msg_.stamp().origin_time_ns(now_ns);
   current_msg_.stamp().publish_time_ns(now_ns);
   out_.publish(current_msg_);
   last_publish_ns_ = now_ns;

@@ -40,14 +40,17 @@ void SupervisorNode::on_request(const msg::ValveRequest& m, std::int64_t now_ns)
   }
   const Arrival a = requests_.on_sample(m.stamp(), now_ns);
   if (state_ == State::kSafe) return;  // latched until the mode machine (issue 4) resets it
+  Arrival verdict = a;
   if (a == Arrival::kDuplicate) {
     if (last_command_ && last_command_->stamp().seq() == m.stamp().seq()) {
-      last_command_->stamp().publish_time_ns(now_ns);
+      last_command_->stamp(answer_stamp(m.stamp(), now_ns));  // the repeat's age
       commands_.publish(*last_command_);
+      return;
     }
-    return;
+    // Not answered yet (the first one came too late): a re-send is judged afresh.
+    verdict = requests_.classifier().judge_age(now_ns - m.stamp().origin_time_ns());
   }
-  if (a == Arrival::kStale || a == Arrival::kTooLate) return;  // the plant has moved on
+  if (verdict == Arrival::kStale || verdict == Arrival::kTooLate) return;  // the plant has moved on
   if (m.law() <= static_cast<std::uint32_t>(msg::LAW_NARC)) {
     law_ = static_cast<msg::ControlLawId>(m.law());
   }

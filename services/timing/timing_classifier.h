@@ -42,13 +42,14 @@ class TimingClassifier {
 
   Arrival classify(std::uint64_t seq, std::int64_t origin_ns, std::int64_t receive_ns);
 
+  // The age verdict alone (on time, late or too late), without counting.
+  Arrival judge_age(std::int64_t age_ns) const;
+
   const ArrivalCounts& counts() const { return counts_; }
   // Newest sequence number seen (valid once counts().received > 0).
   std::uint64_t newest_seq() const { return newest_; }
 
  private:
-  Arrival judge_age(std::int64_t age_ns) const;
-
   TimingThresholds thresholds_;
   ArrivalCounts counts_;
   bool any_ = false;

@@ -11,3 +11,12 @@ ehs_add_test(services_loop_test
   SOURCES rig_loop_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core
   LABELS unit)
+
+# Multi-process tests: the real executables over Fast DDS, one domain per test.
+set(EHS_RIG_TEST_DEFS EHS_RIG_BIN_DIR="$<TARGET_FILE_DIR:ehs-rig>" EHS_SIM_BIN="$<TARGET_FILE:ehs-sim>")
+ehs_add_test(services_integration_test
+  SOURCES rig_integration_test.cpp
+  LIBS ehs_rig_launcher fastrtps
+  LABELS integration)
+target_compile_definitions(services_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_integration_test ehs-rig ehs-sim)

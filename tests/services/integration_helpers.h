@@ -1,0 +1,102 @@
+#pragma once
+// Helpers of the multi-process tests: run the real executables (paths from
+// CMake), capture what they print, make per-test scenario and rig files.
+// Every test uses its own DDS domain so ctest can run them in parallel.
+
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+#include "services/launcher/child_process.h"
+
+namespace ehs::services::testing_support {
+
+inline std::string bin(const char* name) { return std::string(EHS_RIG_BIN_DIR) + "/" + name; }
+inline std::string sim_bin() { return EHS_SIM_BIN; }
+
+inline std::string make_temp_dir() {
+  std::string pattern = ::testing::TempDir() + "ehs-rig-test-XXXXXX";
+  if (mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;
+  return pattern;
+}
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline void write_text(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+struct Output {
+  int exit_code = -1;  // -1: killed by a signal or timed out
+  std::string text;    // stdout and stderr together
+};
+
+// Runs a program to its end (or kills it after timeout_s) and returns what it printed.
+inline Output run(const std::vector<std::string>& argv, const std::string& log,
+                  double timeout_s = 120) {
+  ChildProcess p(argv.front(), argv, log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!p.poll() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  Output out;
+  if (!p.poll()) {
+    p.stop(std::chrono::milliseconds(1000));
+    ADD_FAILURE() << argv.front() << " did not finish within " << timeout_s << " s";
+  } else if (WIFEXITED(p.status())) {
+    out.exit_code = WEXITSTATUS(p.status());
+  }
+  out.text = read_text(log);
+  return out;
+}
+
+// A shipped scenario with another duration (and noise), as a file in dir.
+inline std::string scenario_file(const std::string& dir, const char* shipped, double duration_s,
+                                 bool noisy = false) {
+  config::Scenario s = config::load_scenario(shipped);
+  s.set_duration_s(duration_s);
+  if (noisy) s.mutable_sensor()->set_noise_enabled(true);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(s, &text);
+  const std::string path = dir + "/scenario.pbtxt";
+  write_text(path, text);
+  return path;
+}
+
+// The value after `key` in `text` ("exact: M=... mu=..."), as a string.
+inline std::string field(const std::string& text, const std::string& key) {
+  const auto at = text.find(key);
+  if (at == std::string::npos) return "";
+  const auto start = at + key.size();
+  const auto end = text.find_first_of(" \n", start);
+  return text.substr(start, end - start);
+}
+
+// The integer just before `suffix` in `text` ("..., 75 duplicate, ..."), or -1.
+inline long count_before(const std::string& text, const std::string& suffix) {
+  const auto at = text.rfind(suffix);
+  if (at == std::string::npos) return -1;
+  auto start = at;
+  while (start > 0 && std::isdigit(static_cast<unsigned char>(text[start - 1]))) --start;
+  if (start == at) return -1;
+  return std::stol(text.substr(start, at - start));
+}
+
+}  // namespace ehs::services::testing_support

@@ -1,0 +1,219 @@
+// Multi-process tests of the distributed rig in lockstep (ctest label
+// `integration`): the real executables over Fast DDS, each test on its own
+// domain.
+#include <sys/wait.h>
+
+#include <atomic>
+#include <cstdio>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+
+#include "integration_helpers.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+
+// ehs-rig run in lockstep gives the byte-identical trace of ehs-sim run.
+void expect_rig_equals_sim(const char* condition, int domain, bool noisy) {
+  const std::string dir = ts::make_temp_dir();
+  std::vector<std::string> sim_args = {ts::sim_bin(), "run", "--scenario", condition,
+                                       "--controller", "narc", "--out", dir + "/sim.csv"};
+  std::vector<std::string> rig_args = {ts::bin("ehs-rig"), "run", condition, "--controller",
+                                       "narc", "--domain", std::to_string(domain), "--out",
+                                       dir + "/rig.csv"};
+  if (noisy) {
+    sim_args.push_back("--noise");
+    rig_args.push_back("--noise");
+  }
+  const ts::Output sim = ts::run(sim_args, dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  const ts::Output rig = ts::run(rig_args, dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const std::string a = ts::read_text(dir + "/sim.csv");
+  const std::string b = ts::read_text(dir + "/rig.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(std::count(b.begin(), b.end(), '\n'), 20001);  // header + 20 000 samples
+  EXPECT_TRUE(a == b) << "the rig's trace differs from ehs-sim's (" << dir << ")";
+  // And the metrics line is the one ehs-sim prints.
+  const auto metrics_line = [](const std::string& text) {
+    const auto at = text.find(" narc: M = ");
+    return at == std::string::npos ? std::string() : text.substr(at, text.find('\n', at) - at);
+  };
+  EXPECT_EQ(metrics_line(rig.text), metrics_line(sim.text));
+  EXPECT_FALSE(metrics_line(rig.text).empty()) << rig.text;
+}
+
+TEST(RigIntegration, LockstepNarcEqualsEhsSimBitForBitCondition1) {
+  expect_rig_equals_sim("condition1_nominal.pbtxt", 150, false);
+}
+TEST(RigIntegration, LockstepNarcEqualsEhsSimBitForBitCondition2) {
+  expect_rig_equals_sim("condition2_sudden_load.pbtxt", 151, false);
+}
+TEST(RigIntegration, LockstepNarcEqualsEhsSimBitForBitCondition3WithNoise) {
+  expect_rig_equals_sim("condition3_variation_load.pbtxt", 152, true);
+}
+
+// Started by hand: supervisor, filter and plant first, the controller 1.5 s
+// later. The plant re-sends sample 0 until the chain answers; the run equals
+// a normal one exactly.
+TEST(RigIntegration, LateStartedControllerJoinsAndTheRigProceeds) {
+  const std::string dir = ts::make_temp_dir();
+  const std::string scenario = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 2.0);
+  const std::string domain = "155";
+  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
+                                           "--domain", domain};
+  auto args = [&](const char* svc, std::vector<std::string> extra) {
+    std::vector<std::string> a = {ts::bin(svc)};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
+  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/late.csv"}),
+                     dir + "/plant.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_TRUE(plant.running()) << "the plant must wait for the chain";
+  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
+                    dir + "/ctrl.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (plant.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(plant.exited_ok()) << plant.describe() << "\n" << ts::read_text(dir + "/plant.log");
+  for (ChildProcess* p : {&sup, &filter, &ctrl}) {
+    p->stop(std::chrono::milliseconds(5000));
+    EXPECT_TRUE(p->exited_ok()) << p->name() << " " << p->describe();
+  }
+  // Sample 0 was re-sent while the controller was missing, and answered from the cache.
+  EXPECT_GT(ts::count_before(ts::read_text(dir + "/filter.log"), " duplicate"), 0)
+      << ts::read_text(dir + "/filter.log");
+
+  // The same scenario through the launcher, everything started at once.
+  const ts::Output normal = ts::run({ts::bin("ehs-rig"), "run", scenario, "--domain", domain,
+                                     "--keep", dir + "/normal"},
+                                    dir + "/normal.log");
+  ASSERT_EQ(normal.exit_code, 0) << normal.text;
+  EXPECT_EQ(ts::read_text(dir + "/late.csv"), ts::read_text(dir + "/normal/plant.csv"));
+}
+
+// Counts the participants other than itself that appear on a domain.
+class ParticipantWatcher : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit ParticipantWatcher(int domain) {
+    namespace dds = eprosima::fastdds::dds;
+    participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<dds::DomainId_t>(domain), dds::PARTICIPANT_QOS_DEFAULT, this);
+  }
+  ~ParticipantWatcher() override {
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
+        participant_);
+  }
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+      ++seen_;
+    }
+  }
+  int seen() const { return seen_.load(); }
+  bool ok() const { return participant_ != nullptr; }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::atomic<int> seen_{0};
+};
+
+TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
+  const int domain = 156;
+  ParticipantWatcher watcher(domain);
+  ASSERT_TRUE(watcher.ok());
+  const std::string dir = ts::make_temp_dir();
+  ts::write_text(dir + "/bad_rig.pbtxt", "clock: REAL_TIME\ntiming {\n  liveliness_lease_s: -1\n}\n");
+  ts::write_text(dir + "/bad_scenario.pbtxt", "duration_s: 20\nsample_tim_s: 0.001\n");
+  const std::string d = std::to_string(domain);
+  struct Case {
+    std::vector<std::string> argv;
+    std::vector<std::string> says;
+  };
+  const std::vector<Case> cases = {
+      {{ts::bin("ehs-plant"), "--rig", dir + "/bad_rig.pbtxt", "--domain", d},
+       {"configuration error", "bad_rig.pbtxt", ":3", "timing.liveliness_lease_s", "-1"}},
+      {{ts::bin("ehs-filter"), "--scenario", dir + "/bad_scenario.pbtxt", "--domain", d},
+       {"configuration error", "bad_scenario.pbtxt", "sample_tim_s"}},
+      {{ts::bin("ehs-controller"), "--controller", "lqr", "--domain", d},
+       {"configuration error", "lqr"}},
+      {{ts::bin("ehs-supervisor"), "--qos", dir + "/missing.xml", "--domain", d},
+       {"configuration error", "missing.xml"}},
+      {{ts::bin("ehs-supervisor"), "--domain", "999"}, {"configuration error", "domain_id", "999"}},
+      {{ts::bin("ehs-rig"), "run", "condition1_nominal.pbtxt", "--rig", dir + "/bad_rig.pbtxt",
+        "--domain", d},
+       {"configuration error", "timing.liveliness_lease_s"}},
+      {{ts::bin("ehs-rig"), "run", dir + "/bad_scenario.pbtxt", "--domain", d},
+       {"configuration error", "sample_tim_s"}},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    const ts::Output out = ts::run(c.argv, dir + "/out" + std::to_string(n++) + ".log", 30);
+    EXPECT_EQ(out.exit_code, 2) << c.argv.front() << ": " << out.text;
+    for (const std::string& s : c.says) {
+      EXPECT_NE(out.text.find(s), std::string::npos) << c.argv.front() << " lacks " << s << ":\n"
+                                                     << out.text;
+    }
+    EXPECT_EQ(out.text.find("started"), std::string::npos) << out.text;  // ehs-rig started nothing
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(watcher.seen(), 0) << "a process with a bad config joined the domain";
+
+  // The watcher does see a service whose config is good (the check can fail).
+  const ts::Output good = ts::run({ts::bin("ehs-filter"), "--domain", d, "--duration", "0.5"},
+                                  dir + "/good.log", 30);
+  EXPECT_EQ(good.exit_code, 0) << good.text;
+  EXPECT_GE(watcher.seen(), 1);
+}
+
+TEST(RigIntegration, ServicesStopCleanlyOnSigtermAndSigint) {
+  const std::string dir = ts::make_temp_dir();
+  int n = 0;
+  for (const char* svc : {"ehs-plant", "ehs-filter", "ehs-controller", "ehs-supervisor"}) {
+    for (int sig : {SIGTERM, SIGINT}) {
+      ChildProcess p(svc, {ts::bin(svc), "--domain", "158"}, dir + "/" + std::to_string(n++) + ".log");
+      std::this_thread::sleep_for(std::chrono::milliseconds(400));
+      ASSERT_TRUE(p.running()) << svc;
+      p.signal(sig);
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+      while (p.running() && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      EXPECT_TRUE(p.exited_ok()) << svc << " on signal " << sig << ": " << p.describe();
+    }
+  }
+}
+
+// Lockstep over UDP with a discovery server started by the launcher, on a
+// port of its own: the same numbers as ehs-sim.
+TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
+  const std::string dir = ts::make_temp_dir();
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 2.0);
+  ts::write_text(dir + "/rig.pbtxt",
+                 "clock: LOCKSTEP\ntransport: UDP\n"
+                 "discovery { mode: SERVER server_address: \"127.0.0.1\" server_port: 21157 }\n");
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--rig", dir + "/rig.pbtxt",
+                                  "--domain", "157", "--out", dir + "/rig.csv"},
+                                 dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  EXPECT_NE(rig.text.find("started fast-discovery-server"), std::string::npos) << rig.text;
+  const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
+                                  "narc", "--out", dir + "/sim.csv"},
+                                 dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  EXPECT_TRUE(ts::read_text(dir + "/rig.csv") == ts::read_text(dir + "/sim.csv"));
+}
+
+}  // namespace
+}  // namespace ehs::services
