@@ -54,10 +54,12 @@ inline double valve_opening(const PlantParameters& p, const PlantState& s, doubl
   return p.valve_lag ? s.spool_ma : u_ma;
 }
 
-// Full derivative at state s, valve current u (mA) and load force fL (N).
-inline PlantDerivative derivatives(const PlantParameters& p, const PlantState& s, double u_ma,
-                                   double fl_n) {
-  const double xv = valve_opening(p, s, u_ma);
+// derivatives() with the valve lag fixed at compile time (kLag ==
+// p.valve_lag), for the integrator's inner loop: the same arithmetic.
+template <bool kLag>
+inline PlantDerivative derivatives_with_lag(const PlantParameters& p, const PlantState& s,
+                                            double u_ma, double fl_n) {
+  const double xv = kLag ? s.spool_ma : u_ma;
   // The roots straight from the state (not from the clamped copies below):
   // one operation less on the critical path of every RK4 stage.
   const ValveRoots r = valve_roots(p, s.p1, s.p2, xv);
@@ -85,11 +87,18 @@ inline PlantDerivative derivatives(const PlantParameters& p, const PlantState& s
   d.x2 = acc;
   d.p1 = dp1;
   d.p2 = dp2;
-  if (p.valve_lag) {
+  if constexpr (kLag) {
     d.spool_ma = s.spool_rate_ma_per_s;
     d.spool_rate = p.wn2 * (u_ma - s.spool_ma) - p.two_zeta_wn * s.spool_rate_ma_per_s;
   }
   return d;
+}
+
+// Full derivative at state s, valve current u (mA) and load force fL (N).
+inline PlantDerivative derivatives(const PlantParameters& p, const PlantState& s, double u_ma,
+                                   double fl_n) {
+  return p.valve_lag ? derivatives_with_lag<true>(p, s, u_ma, fl_n)
+                     : derivatives_with_lag<false>(p, s, u_ma, fl_n);
 }
 
 // xb3 = (A1*p1 - A2*p2)/m, the acceleration the chamber pressures produce (eq. 4).

@@ -66,6 +66,66 @@ double spool_zero_crossing(const PlantState& a, const PlantState& b, double h) {
   return 0.5 * (lo + hi) * h;
 }
 
+// After every sub-step: pressures into [Pr, Ps], the piston within the stops.
+inline void enforce_limits(const PlantParameters& p, PlantState* s) {
+  s->p1 = std::clamp(s->p1, p.pr, p.ps);
+  s->p2 = std::clamp(s->p2, p.pr, p.ps);
+  // Inelastic end stops: the piston stays at the stop and loses the velocity into it.
+  if (s->x1 >= p.x_max) {
+    s->x1 = p.x_max;
+    s->x2 = std::min(s->x2, 0.0);
+  } else if (s->x1 <= -p.x_max) {
+    s->x1 = -p.x_max;
+    s->x2 = std::max(s->x2, 0.0);
+  }
+}
+
+// One classical RK4 step from s, followed by enforce_limits. fL = f_steps +
+// sines, whose value at t is f_smooth0; *f_smooth1 gets their value at t + h.
+// kLag == p.valve_lag and kSines == load.has_sines().
+template <bool kLag, bool kSines>
+inline PlantState rk4(const PlantParameters& p, const LoadForce& load, const PlantState& s,
+                      double u_ma, double t, double h, double f_steps, double f_smooth0,
+                      double* f_smooth1) {
+  const double half = 0.5 * h;
+  const double f_smooth_mid = kSines ? load.smooth_at(t + half) : 0.0;
+  *f_smooth1 = kSines ? load.smooth_at(t + h) : 0.0;
+  const double f0 = f_steps + f_smooth0;
+  const double fm = f_steps + f_smooth_mid;
+  const double f1 = f_steps + *f_smooth1;
+
+  const PlantDerivative k1 = derivatives_with_lag<kLag>(p, s, u_ma, f0);
+  const PlantDerivative k2 = derivatives_with_lag<kLag>(p, add_scaled(s, k1, half), u_ma, fm);
+  const PlantDerivative k3 = derivatives_with_lag<kLag>(p, add_scaled(s, k2, half), u_ma, fm);
+  const PlantDerivative k4 = derivatives_with_lag<kLag>(p, add_scaled(s, k3, h), u_ma, f1);
+
+  const double w = h / 6.0;
+  PlantState r;
+  r.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1) + k4.x1);
+  r.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2) + k4.x2);
+  r.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1) + k4.p1);
+  r.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2) + k4.p2);
+  r.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma) + k4.spool_ma);
+  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s +
+                          w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
+  enforce_limits(p, &r);
+  return r;
+}
+
+// The sub-step from s of length h whose full RK4 step `full` crossed spool
+// zero, redone as two steps meeting at the crossing.
+template <bool kLag, bool kSines>
+PlantState rk4_split(const PlantParameters& p, const LoadForce& load, const PlantState& s,
+                     const PlantState& full, double u_ma, double t, double h, double f_steps,
+                     double f_smooth0, double* f_smooth1) {
+  const double tau = spool_zero_crossing(s, full, h);
+  double f_smooth_tau = 0.0;
+  const PlantState mid = rk4<kLag, kSines>(p, load, s, u_ma, t, tau, f_steps, f_smooth0,
+                                           &f_smooth_tau);
+  return rk4<kLag, kSines>(p, load, mid, u_ma, t + tau, h - tau, f_steps, f_smooth_tau,
+                           f_smooth1);
+}
+
 }  // namespace
 
 HydraulicPlant::HydraulicPlant(const config::PlantParams& params, const config::LoadProfile& load)
@@ -114,73 +174,48 @@ void HydraulicPlant::advance_clock(double dt_s) {
 }
 
 void HydraulicPlant::integrate(double u_ma, double t0, double span) {
+  // The valve lag and the load's sines are fixed per plant: choose the
+  // inner loop once, without their tests in every RK4 stage.
+  if (params_.valve_lag) {
+    if (load_.has_sines()) {
+      integrate_span<true, true>(u_ma, t0, span);
+    } else {
+      integrate_span<true, false>(u_ma, t0, span);
+    }
+  } else if (load_.has_sines()) {
+    integrate_span<false, true>(u_ma, t0, span);
+  } else {
+    integrate_span<false, false>(u_ma, t0, span);
+  }
+}
+
+template <bool kLag, bool kSines>
+void HydraulicPlant::integrate_span(double u_ma, double t0, double span) {
   const double n_real = std::ceil(span / h_ - kSubstepCountTolerance);
   const int n = std::max(1, static_cast<int>(n_real));
   const double last = span - (n - 1) * h_;
   // No step of fL lies inside (t0, t0 + span): its stepped part is constant here.
   const double f_steps = load_.steps_at(t0);
   double f_smooth = load_.smooth_at(t0);
+  // The state stays in registers over the sub-steps.
+  PlantState x = state_;
   for (int i = 0; i < n; ++i) {
-    f_smooth = rk4_substep(u_ma, t0 + i * h_, i + 1 < n ? h_ : last, f_steps, f_smooth);
+    const double t = t0 + i * h_;
+    const double h = i + 1 < n ? h_ : last;
+    // One sub-step from t of length h, split where the spool crosses zero.
+    double f_smooth1 = 0.0;
+    PlantState next = rk4<kLag, kSines>(params_, load_, x, u_ma, t, h, f_steps, f_smooth, &f_smooth1);
+    if (kLag && (next.spool_ma >= 0.0) != (x.spool_ma >= 0.0)) {
+      // The spool crossed zero, where the slope of the flows in xv jumps (the
+      // index function of eq. 3 switches edges). RK4 across that kink loses
+      // its order, so the sub-step is split at the crossing.
+      next = rk4_split<kLag, kSines>(params_, load_, x, next, u_ma, t, h, f_steps, f_smooth,
+                                     &f_smooth1);
+    }
+    x = next;
+    f_smooth = f_smooth1;
   }
-}
-
-PlantState HydraulicPlant::rk4(const PlantState& s, double u_ma, double t, double h,
-                               double f_steps, double f_smooth0, double* f_smooth1) const {
-  const double half = 0.5 * h;
-  const bool sines = load_.has_sines();
-  const double f_smooth_mid = sines ? load_.smooth_at(t + half) : 0.0;
-  *f_smooth1 = sines ? load_.smooth_at(t + h) : 0.0;
-  const double f0 = f_steps + f_smooth0;
-  const double fm = f_steps + f_smooth_mid;
-  const double f1 = f_steps + *f_smooth1;
-
-  const PlantDerivative k1 = derivatives(params_, s, u_ma, f0);
-  const PlantDerivative k2 = derivatives(params_, add_scaled(s, k1, half), u_ma, fm);
-  const PlantDerivative k3 = derivatives(params_, add_scaled(s, k2, half), u_ma, fm);
-  const PlantDerivative k4 = derivatives(params_, add_scaled(s, k3, h), u_ma, f1);
-
-  const double w = h / 6.0;
-  PlantState r;
-  r.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1) + k4.x1);
-  r.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2) + k4.x2);
-  r.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1) + k4.p1);
-  r.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2) + k4.p2);
-  r.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma) + k4.spool_ma);
-  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s +
-                          w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
-  enforce_limits(&r);
-  return r;
-}
-
-double HydraulicPlant::rk4_substep(double u_ma, double t, double h, double f_steps,
-                                   double f_smooth0) {
-  double f_smooth1 = 0.0;
-  PlantState next = rk4(state_, u_ma, t, h, f_steps, f_smooth0, &f_smooth1);
-  if (params_.valve_lag && (next.spool_ma >= 0.0) != (state_.spool_ma >= 0.0)) {
-    // The spool crossed zero, where the slope of the flows in xv jumps (the
-    // index function of eq. 3 switches edges). RK4 across that kink loses
-    // its order, so the sub-step is split at the crossing.
-    const double tau = spool_zero_crossing(state_, next, h);
-    double f_smooth_tau = 0.0;
-    const PlantState mid = rk4(state_, u_ma, t, tau, f_steps, f_smooth0, &f_smooth_tau);
-    next = rk4(mid, u_ma, t + tau, h - tau, f_steps, f_smooth_tau, &f_smooth1);
-  }
-  state_ = next;
-  return f_smooth1;
-}
-
-void HydraulicPlant::enforce_limits(PlantState* s) const {
-  s->p1 = std::clamp(s->p1, params_.pr, params_.ps);
-  s->p2 = std::clamp(s->p2, params_.pr, params_.ps);
-  // Inelastic end stops: the piston stays at the stop and loses the velocity into it.
-  if (s->x1 >= params_.x_max) {
-    s->x1 = params_.x_max;
-    s->x2 = std::min(s->x2, 0.0);
-  } else if (s->x1 <= -params_.x_max) {
-    s->x1 = -params_.x_max;
-    s->x2 = std::max(s->x2, 0.0);
-  }
+  state_ = x;
 }
 
 }  // namespace ehs::plant

@@ -51,15 +51,10 @@ class HydraulicPlant {
  private:
   // Sub-steps over [t0, t0 + span], an interval free of load steps.
   void integrate(double u_ma, double t0, double span);
-  // One sub-step of state_ from t of length h, split where the spool crosses
-  // zero; fL = f_steps + sines, whose value at t is f_smooth0. Returns the
-  // sines' value at t + h.
-  double rk4_substep(double u_ma, double t, double h, double f_steps, double f_smooth0);
-  // One classical RK4 step from s, followed by enforce_limits.
-  PlantState rk4(const PlantState& s, double u_ma, double t, double h, double f_steps,
-                 double f_smooth0, double* f_smooth1) const;
+  // integrate() for kLag == params_.valve_lag, kSines == load_.has_sines().
+  template <bool kLag, bool kSines>
+  void integrate_span(double u_ma, double t0, double span);
   void advance_clock(double dt_s);
-  void enforce_limits(PlantState* s) const;
 
   PlantParameters params_;
   LoadForce load_;
