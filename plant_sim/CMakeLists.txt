@@ -5,6 +5,7 @@ add_library(ehs_plant_sim STATIC
   load_force.cpp
   hydraulic_plant.cpp
   sensor_model.cpp
+  ziggurat_normal.cpp
   open_loop.cpp
 )
 target_include_directories(ehs_plant_sim PUBLIC ${CMAKE_SOURCE_DIR})

@@ -13,8 +13,7 @@ SensorModel::SensorModel(const config::SensorModel& cfg)
       rng_(seed_) {}
 
 void SensorModel::reset() {
-  rng_.seed(seed_);
-  normal_.reset();  // it caches the second value of each generated pair
+  rng_.seed(seed_);  // the ziggurat sampler keeps no state of its own
 }
 
 double SensorModel::measure(double x, const Channel& c) {

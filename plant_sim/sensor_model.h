@@ -4,7 +4,9 @@
 //   y = q * round((x + n) / q),   n ~ N(0, sigma^2) when noise is enabled
 //
 // for each of x1, x2, p1, p2 (quantisation only when its step q > 0). The noise
-// comes from a std::mt19937_64 seeded from the config, drawn in the fixed order
+// comes from a std::mt19937_64 seeded from the config through the exact
+// ziggurat sampler (ziggurat_normal.h: a few ns per variate, the sensor model
+// runs once per sample of every simulated run), drawn in the fixed order
 // x1, x2, p1, p2 on every sample, so the same seed gives the same samples.
 // Time and sequence number are arguments; the model never reads a clock.
 
@@ -14,6 +16,7 @@
 #include "idl/ehs_config.pb.h"
 #include "plant_sim/plant_state.h"
 #include "plant_sim/sensor_sample.h"
+#include "plant_sim/ziggurat_normal.h"
 
 namespace ehs::plant {
 
@@ -40,7 +43,7 @@ class SensorModel {
   Channel velocity_;
   Channel pressure_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_;
+  ZigguratNormal normal_;
 };
 
 }  // namespace ehs::plant

@@ -5,6 +5,7 @@ ehs_add_test(plant_sim_tests
     convergence_test.cpp
     load_force_test.cpp
     sensor_model_test.cpp
+    ziggurat_normal_test.cpp
     open_loop_test.cpp
   LIBS ehs_plant_sim ehs_config
   LABELS unit)
