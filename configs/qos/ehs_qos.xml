@@ -56,6 +56,36 @@
     </data_reader>
 
     <!--
+      The valve request: the loop profile with MANUAL_BY_PARTICIPANT liveliness,
+      asserted by the controller's own loop and by every write. Fast DDS 2.9.1
+      keeps every reader of one liveliness kind in a participant alive while
+      any writer of that kind is (eProsima/Fast-DDS#4373): the supervisor reads
+      the plant's AUTOMATIC sensor samples too, so the request needs a kind of
+      its own for a dead controller to be seen within the lease.
+    -->
+    <data_writer profile_name="ehs_request_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_PARTICIPANT</kind></liveliness>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="ehs_request_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_PARTICIPANT</kind></liveliness>
+      </qos>
+    </data_reader>
+
+    <!--
       State topics (supervisor status, mode acks, timing stats, service state):
       RELIABLE + TRANSIENT_LOCAL so a late client sees the current value at once.
     -->

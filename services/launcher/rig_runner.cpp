@@ -162,6 +162,19 @@ RigRunResult run_rig(const RigRunRequest& req) {
   ChildProcess& plant =
       start(topics::kServicePlant, argv_for(topics::kServicePlant, {"--trace-out", plant_record}));
 
+  auto stop_order = [&children] {
+    std::vector<ChildProcess*> order;
+    ChildProcess* server = nullptr;
+    for (auto& c : children) {
+      if (c->name() == kDiscoveryServer) {
+        server = c.get();
+      } else {
+        order.push_back(c.get());
+      }
+    }
+    if (server) order.push_back(server);
+    return order;
+  };
   const double timeout_s = req.timeout_s > 0 ? req.timeout_s
                                              : req.rig.timing().startup_timeout_s() +
                                                    2 * req.scenario.duration_s() + kTimeoutMarginS;
@@ -181,7 +194,7 @@ RigRunResult run_rig(const RigRunRequest& req) {
     // Let the survivors react first (the supervisor's safe state, the plant's
     // record of it) for one participant lease, then stop them.
     std::this_thread::sleep_for(std::chrono::duration<double>(req.rig.timing().participant_lease_s()));
-    for (auto it = children.rbegin(); it != children.rend(); ++it) (*it)->stop(kStopGrace);
+    for (ChildProcess* c : stop_order()) c->stop(kStopGrace);
     throw RigFailure(text);
   };
   bool all_active = false;
@@ -217,17 +230,17 @@ RigRunResult run_rig(const RigRunRequest& req) {
          &plant);
   }
   // The scenario is complete: stop the others cleanly (SIGTERM: safe state, final reports).
-  // Reverse start order: the discovery server (if any) goes last. It has no
+  // Start order (the supervisor first: the valve goes to its safe state
+  // before its controller leaves), the discovery server last. It has no
   // SIGTERM handler, so ending by that signal is its clean stop.
   std::string unclean;
-  for (auto it = children.rbegin(); it != children.rend(); ++it) {
-    ChildProcess& c = **it;
-    if (&c == &plant) continue;
-    c.stop(kStopGrace);
-    const bool server = c.name() == kDiscoveryServer;
-    const bool clean = c.exited_ok() || (server && WIFSIGNALED(c.status()) &&
-                                         WTERMSIG(c.status()) == SIGTERM);
-    if (!clean) unclean += " " + c.name() + " " + c.describe() + ";";
+  for (ChildProcess* c : stop_order()) {
+    if (c == &plant) continue;
+    c->stop(kStopGrace);
+    const bool server = c->name() == kDiscoveryServer;
+    const bool clean = c->exited_ok() || (server && WIFSIGNALED(c->status()) &&
+                                          WTERMSIG(c->status()) == SIGTERM);
+    if (!clean) unclean += " " + c->name() + " " + c->describe() + ";";
   }
   if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
   std::this_thread::sleep_for(kFinalReportWait);

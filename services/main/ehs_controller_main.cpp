@@ -23,7 +23,7 @@ constexpr std::chrono::milliseconds kPoll{10};
 int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
   ServiceReporter report(dds, kName);
-  auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoop);
+  auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
   ControllerNode node(c.scenario, c.settings, o.law, *out);
   node.keep_trace(!o.trace_out.empty());
   ReaderEvents ev;
@@ -41,6 +41,7 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   std::int64_t next_stats = t_activate + stats_ns;
   bool timed_out = false;
   run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
     if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
       timed_out = true;
       return false;

@@ -38,6 +38,7 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   std::int64_t next_stats = t_activate + stats_ns;
   bool timed_out = false;
   run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
     if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
       timed_out = true;
       return false;

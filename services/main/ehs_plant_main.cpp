@@ -46,6 +46,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   bool stopped = false;
   int result = kExitOk;
   auto housekeeping = [&](std::int64_t now) {
+    dds.assert_liveliness();
     if (now >= next_stats) {
       report.stats(node.stats(now, false));
       next_stats = now + to_ns(c.rig.timing().stats_period_s());

@@ -35,7 +35,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
       topics::kSensorSample, TopicKind::kLoop,
       [&node](const msg::SensorSample& m, std::int64_t now) { node.on_sensor(m, now); });
   auto requests = dds.subscribe<msg::ValveRequest>(
-      topics::kValveRequest, TopicKind::kLoop,
+      topics::kValveRequest, TopicKind::kLoopRequest,
       [&node](const msg::ValveRequest& m, std::int64_t now) { node.on_request(m, now); }, req_ev);
   node.publish_status(wall_clock_ns());
   report.state(msg::LIFECYCLE_ACTIVE, "");
@@ -46,6 +46,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   bool timed_out = false;
   bool reported_safe = false;
   run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
     if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
       timed_out = true;
       return false;

@@ -78,6 +78,8 @@ DdsParticipant::~DdsParticipant() {
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+void DdsParticipant::assert_liveliness() { participant_->assert_liveliness(); }
+
 dds::Topic* DdsParticipant::topic(const std::string& name, dds::TypeSupport type) {
   std::lock_guard<std::mutex> lock(topics_mu_);
   const auto it = topics_.find(name);
@@ -96,10 +98,10 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
     throw DdsError(std::string("the QoS profile file has no data_writer profile ") +
                    writer_profile(kind));
   }
-  if (kind == TopicKind::kLoop) {
+  if (is_loop(kind)) {
+    // The kind stays the profile's (see kLoopRequest); the numbers are the rig config's.
     const config::RigTiming& t = rig_.timing();
     q.deadline().period = seconds(t.deadline_s());
-    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
     q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
   }
@@ -114,10 +116,9 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
     throw DdsError(std::string("the QoS profile file has no data_reader profile ") +
                    reader_profile(kind));
   }
-  if (kind == TopicKind::kLoop) {
+  if (is_loop(kind)) {
     const config::RigTiming& t = rig_.timing();
     q.deadline().period = seconds(t.deadline_s());
-    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
   }
   if (rig_.transport() == config::RigConfig::UDP) q.data_sharing().off();

@@ -60,6 +60,10 @@ class DdsParticipant {
   template <class T>
   std::unique_ptr<Publisher<T>> publisher(const std::string& topic, TopicKind kind);
 
+  // Asserts the MANUAL_BY_PARTICIPANT liveliness of this process (kLoopRequest
+  // writers): the service's own loop calls it, so a hung loop is a dead writer.
+  void assert_liveliness();
+
   template <class T>
   std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
                                           SampleHandler<T> handler, ReaderEvents events = {});
@@ -146,7 +150,8 @@ class DdsParticipant::Reader final : public Subscription,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
     if (!events_.on_liveliness) return;
     if (s.alive_count_change > 0) events_.on_liveliness(true, wall_clock_ns());
-    if (s.alive_count == 0 && s.not_alive_count_change > 0) {
+    // Lost (lease expired) or removed (participant lease expired): both count.
+    if (s.alive_count == 0 && s.alive_count_change < 0) {
       events_.on_liveliness(false, wall_clock_ns());
     }
   }

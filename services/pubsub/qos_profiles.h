@@ -4,16 +4,26 @@
 namespace ehs::services {
 
 enum class TopicKind {
-  kLoop,     // sensor, filtered, request, command: best effort, deadline, liveliness
+  kLoop,         // sensor, filtered, command: best effort, deadline, AUTOMATIC liveliness
+  // The valve request: as kLoop but MANUAL_BY_PARTICIPANT liveliness. Fast DDS
+  // 2.9.1 lets any alive writer of one liveliness kind keep every reader of
+  // that kind in a participant alive (eProsima/Fast-DDS#4373, fixed after
+  // 2.9): the supervisor reads the plant's sensor samples too, so with one
+  // kind for both it would never see a dead controller before its participant
+  // lease. A kind of its own makes the request's liveliness the controller's.
+  kLoopRequest,
   kState,    // status, acks, timing stats, service state: reliable, transient local
   kCommand,  // mode commands: reliable, volatile
 };
 
 inline constexpr const char* kParticipantProfile = "ehs_participant";
 
+inline bool is_loop(TopicKind k) { return k == TopicKind::kLoop || k == TopicKind::kLoopRequest; }
+
 inline const char* writer_profile(TopicKind k) {
   switch (k) {
     case TopicKind::kLoop: return "ehs_loop_writer";
+    case TopicKind::kLoopRequest: return "ehs_request_writer";
     case TopicKind::kState: return "ehs_state_writer";
     case TopicKind::kCommand: return "ehs_command_writer";
   }
@@ -23,6 +33,7 @@ inline const char* writer_profile(TopicKind k) {
 inline const char* reader_profile(TopicKind k) {
   switch (k) {
     case TopicKind::kLoop: return "ehs_loop_reader";
+    case TopicKind::kLoopRequest: return "ehs_request_reader";
     case TopicKind::kState: return "ehs_state_reader";
     case TopicKind::kCommand: return "ehs_command_reader";
   }

@@ -20,3 +20,12 @@ ehs_add_test(services_integration_test
   LABELS integration)
 target_compile_definitions(services_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_integration_test ehs-rig ehs-sim)
+
+# Not ehs_add_test: these measure wall-clock timing, so they also run serially.
+add_executable(services_realtime_test rig_realtime_test.cpp)
+target_include_directories(services_realtime_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_realtime_test PRIVATE ehs_rig_launcher GTest::gtest_main ehs_warnings)
+gtest_discover_tests(services_realtime_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration RUN_SERIAL TRUE)
+target_compile_definitions(services_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_realtime_test ehs-rig ehs-sim)

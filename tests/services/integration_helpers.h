@@ -89,9 +89,9 @@ inline std::string field(const std::string& text, const std::string& key) {
   return text.substr(start, end - start);
 }
 
-// The integer just before `suffix` in `text` ("..., 75 duplicate, ..."), or -1.
+// The integer just before the first `suffix` in `text` ("..., 75 duplicate, ..."), or -1.
 inline long count_before(const std::string& text, const std::string& suffix) {
-  const auto at = text.rfind(suffix);
+  const auto at = text.find(suffix);
   if (at == std::string::npos) return -1;
   auto start = at;
   while (start > 0 && std::isdigit(static_cast<unsigned char>(text[start - 1]))) --start;

@@ -13,6 +13,7 @@
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
 #include "integration_helpers.h"
+#include "kill_helpers.h"
 
 namespace ehs::services {
 namespace {
@@ -213,6 +214,22 @@ TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
                                  dir + "/sim.log");
   ASSERT_EQ(sim.exit_code, 0) << sim.text;
   EXPECT_TRUE(ts::read_text(dir + "/rig.csv") == ts::read_text(dir + "/sim.csv"));
+}
+
+}  // namespace
+}  // namespace ehs::services
+
+namespace ehs::services {
+namespace {
+
+// Lockstep: the supervisor hears the controller's liveliness expire and
+// answers the pending sample with the null command; the loop goes on with the
+// valve closed (issue 4's target: safe within 5 ms of plant time).
+TEST(RigIntegration, KilledControllerInLockstepIsDetectedAndTheValveGoesSafe) {
+  const ts::KillRun r = ts::kill_controller("clock: LOCKSTEP\n", 159, 20.0, 0.5);
+  ts::expect_safe_after_kill(r, 5);
+  EXPECT_NE(r.supervisor_log.find("controller lost: liveliness"), std::string::npos)
+      << r.supervisor_log;
 }
 
 }  // namespace

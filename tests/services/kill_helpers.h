@@ -1,0 +1,93 @@
+#pragma once
+// Kills the controller of a running rig and collects what the survivors did.
+
+#include <signal.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "integration_helpers.h"
+#include "services/app/trace_files.h"
+#include "services/nodes/plant_node.h"
+
+namespace ehs::services::testing_support {
+
+struct KillRun {
+  Output rig;
+  long controller_pid = -1;
+  std::vector<PlantTraceRow> plant;
+  std::string supervisor_log;
+};
+
+// Starts `ehs-rig run` with the given rig config text, waits until all four
+// services are active plus `after_s`, kills the controller with SIGKILL and
+// waits for the launcher to report it.
+inline KillRun kill_controller(const std::string& rig_text, int domain, double duration_s,
+                               double after_s) {
+  KillRun r;
+  const std::string dir = make_temp_dir();
+  const std::string scenario = scenario_file(dir, "condition1_nominal.pbtxt", duration_s);
+  write_text(dir + "/rig.pbtxt", rig_text);
+  const std::string log = dir + "/rig.log";
+  ChildProcess rig("ehs-rig",
+                   {bin("ehs-rig"), "run", scenario, "--rig", dir + "/rig.pbtxt", "--domain",
+                    std::to_string(domain), "--keep", dir + "/run"},
+                   log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_text(log).find("all four services active") == std::string::npos) {
+    if (!rig.running() || std::chrono::steady_clock::now() > deadline) {
+      ADD_FAILURE() << "the rig did not come up:\n" << read_text(log);
+      return r;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const std::string key = "started ehs-controller (pid ";
+  const std::string text = read_text(log);
+  r.controller_pid = std::stol(text.substr(text.find(key) + key.size()));
+  std::this_thread::sleep_for(std::chrono::duration<double>(after_s));
+  ::kill(static_cast<pid_t>(r.controller_pid), SIGKILL);
+  while (rig.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  r.rig.exit_code = rig.poll() && WIFEXITED(rig.status()) ? WEXITSTATUS(rig.status()) : -1;
+  r.rig.text = read_text(log);
+  r.plant = read_plant_trace(dir + "/run/plant.csv");
+  r.supervisor_log = read_text(dir + "/run/ehs-supervisor.log");
+  return r;
+}
+
+// Checks the valve went to the safe state within `max_samples` of the last
+// sample answered by the controller, and stayed there.
+inline void expect_safe_after_kill(const KillRun& r, std::size_t max_samples) {
+  EXPECT_EQ(r.rig.exit_code, 1) << r.rig.text;
+  EXPECT_NE(r.rig.text.find("ehs-controller (pid " + std::to_string(r.controller_pid) +
+                            ") killed by signal 9"),
+            std::string::npos)
+      << r.rig.text;
+  EXPECT_NE(r.supervisor_log.find("safe state: controller"), std::string::npos)
+      << r.supervisor_log;
+  ASSERT_FALSE(r.plant.empty());
+  const auto safe = static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE);
+  std::size_t first_safe = r.plant.size();
+  for (std::size_t k = 0; k < r.plant.size(); ++k) {
+    if (r.plant[k].source == safe) {
+      first_safe = k;
+      break;
+    }
+  }
+  ASSERT_LT(first_safe, r.plant.size()) << "the valve never went to its safe state";
+  std::size_t last_answered = 0;
+  for (std::size_t k = 0; k < first_safe; ++k) {
+    if (r.plant[k].fresh) last_answered = k;
+  }
+  EXPECT_GT(last_answered, 0u);
+  EXPECT_LE(first_safe - last_answered, max_samples)
+      << "last answered sample " << last_answered << ", first safe " << first_safe;
+  for (std::size_t k = first_safe; k < r.plant.size(); ++k) {
+    ASSERT_EQ(r.plant[k].u_applied_ma, 0.0) << "sample " << k;
+  }
+}
+
+}  // namespace ehs::services::testing_support

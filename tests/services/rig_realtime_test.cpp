@@ -1,0 +1,72 @@
+// Multi-process tests of the rig on the real-time clock (ctest label
+// `integration`, run serially: they measure time on a 2-core machine).
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "integration_helpers.h"
+#include "kill_helpers.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+
+double number(const std::string& text, const std::string& key) {
+  return std::strtod(ts::field(text, key).c_str(), nullptr);
+}
+
+// A real-time run of 10 s reports its timing statistics on every hop and its
+// tracking error stays within a stated bound of the lockstep result: mean
+// |e| at most 2 um and max |e| after the first second at most 0.1 mm worse.
+// (Lockstep: mu ~0.19 um, M after 1 s ~0.6 um.) The rig file tolerates a
+// loaded CI machine (20 missed requests) so an overload shows up as late and
+// lost samples in the statistics, not as a safe-state trip.
+TEST(RigRealTime, TenSecondsReportTimingAndTrackNearLockstep) {
+  const std::string dir = ts::make_temp_dir();
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 10.0);
+  ts::write_text(dir + "/rt.pbtxt",
+                 "clock: REAL_TIME\n"
+                 "timing { max_missed_requests: 20 max_held_commands: 40 }\n");
+  const ts::Output ls = ts::run({ts::bin("ehs-rig"), "run", scenario, "--domain", "170"},
+                                dir + "/ls.log");
+  ASSERT_EQ(ls.exit_code, 0) << ls.text;
+  const ts::Output rt = ts::run({ts::bin("ehs-rig"), "run", scenario, "--rig", dir + "/rt.pbtxt",
+                                 "--domain", "170"},
+                                dir + "/rt.log");
+  ASSERT_EQ(rt.exit_code, 0) << rt.text;
+  for (const char* hop : {"ehs/sensor_sample @ ehs-filter", "ehs/filtered_state @ ehs-controller",
+                          "ehs/valve_request @ ehs-supervisor", "ehs/valve_command @ ehs-plant"}) {
+    EXPECT_NE(rt.text.find(hop), std::string::npos) << hop << "\n" << rt.text;
+  }
+  const auto plant_at = rt.text.find("ehs/valve_command @ ehs-plant: ");
+  ASSERT_NE(plant_at, std::string::npos);
+  const std::string plant_line = rt.text.substr(plant_at, rt.text.find('\n', plant_at) - plant_at);
+  const long received = ts::count_before(plant_line, " received");
+  const long on_time = ts::count_before(plant_line, " on time");
+  EXPECT_GE(received, 9000) << plant_line;  // most of the 10 000 commands arrived
+  EXPECT_GT(on_time, 0) << plant_line;
+  EXPECT_NE(plant_line.find("age p50"), std::string::npos);
+  EXPECT_NE(rt.text.find("real-time clock, 10000 samples"), std::string::npos) << rt.text;
+
+  const double mu_ls = number(ls.text, "mu=");
+  const double mu_rt = number(rt.text, "mu=");
+  const double settled_ls = number(ls.text, "M after settle = ");
+  const double settled_rt = number(rt.text, "M after settle = ");
+  EXPECT_LE(std::fabs(mu_rt - mu_ls), 0.002) << "mu: real time " << mu_rt << " mm, lockstep " << mu_ls << "\n" << rt.text;
+  EXPECT_LE(settled_rt, settled_ls + 0.1) << "real time " << settled_rt << " mm, lockstep " << settled_ls << "\n" << rt.text;
+}
+
+// Real time: five samples without a request (the default is three; five keeps
+// a loaded CI machine from tripping before the kill) and the
+// supervisor nulls the valve (issue 4's target: within 10 ms); the controller's
+// liveliness expiring is the second signal.
+TEST(RigRealTime, KilledControllerIsDetectedAndTheValveGoesSafe) {
+  const ts::KillRun r = ts::kill_controller("clock: REAL_TIME\ntiming { max_missed_requests: 5 }\n", 171, 5.0, 1.5);
+  ts::expect_safe_after_kill(r, 10);
+  EXPECT_NE(r.supervisor_log.find("controller stale"), std::string::npos) << r.supervisor_log;
+  EXPECT_NE(r.supervisor_log.find("liveliness lost 1"), std::string::npos) << r.supervisor_log;
+}
+
+}  // namespace
+}  // namespace ehs::services
