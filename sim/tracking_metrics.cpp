@@ -10,6 +10,13 @@ constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kMillimetresPerMetre = 1e3;
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 constexpr double kSaturationTolerance = 1e-9;  // relative, for "at the limit"
+// The Fourier sums rotate cos/sin(omega t) from sample to sample (4 products
+// instead of a sincos per sample) while t advances by the same step, within
+// this relative tolerance (k*T - (k-1)*T differs from T in the last bits) ...
+constexpr double kStepTolerance = 1e-9;
+// ... and recompute them directly this often, so the rotation's rounding
+// (about 1e-16 per sample) never accumulates past ~1e-13.
+constexpr int kResyncSamples = 1024;
 }  // namespace
 
 TrackingMetricsAccumulator::TrackingMetricsAccumulator(double frequency_hz, double settle_time_s,
@@ -27,13 +34,35 @@ void TrackingMetricsAccumulator::add(double t, double xd, double x1, double u_ap
   max_u_ = std::max(max_u_, au);
   if (au >= saturation_threshold_ma_) ++saturated_;
   if (omega_ > 0.0) {
-    const double c = std::cos(omega_ * t), s = std::sin(omega_ * t);
-    xd_cos_ += xd * c;
-    xd_sin_ += xd * s;
-    x1_cos_ += x1 * c;
-    x1_sin_ += x1 * s;
+    advance_phase(t);
+    xd_cos_ += xd * cos_;
+    xd_sin_ += xd * sin_;
+    x1_cos_ += x1 * cos_;
+    x1_sin_ += x1 * sin_;
   }
   ++n_;
+}
+
+void TrackingMetricsAccumulator::advance_phase(double t) {
+  const double step = t - t_prev_;
+  t_prev_ = t;
+  const bool same_step = std::fabs(step - step_) <= kStepTolerance * std::fabs(step_);
+  if (since_sync_ > 0 && since_sync_ < kResyncSamples && same_step) {
+    // Rotate by omega*step: cos(a + d) = cos a cos d - sin a sin d, etc.
+    const double c = cos_ * step_cos_ - sin_ * step_sin_;
+    sin_ = sin_ * step_cos_ + cos_ * step_sin_;
+    cos_ = c;
+    ++since_sync_;
+    return;
+  }
+  cos_ = std::cos(omega_ * t);
+  sin_ = std::sin(omega_ * t);
+  if (since_sync_ > 0 && !same_step) {
+    step_ = step;
+    step_cos_ = std::cos(omega_ * step);
+    step_sin_ = std::sin(omega_ * step);
+  }
+  since_sync_ = 1;
 }
 
 TrackingMetrics TrackingMetricsAccumulator::result() const {

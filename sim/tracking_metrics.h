@@ -39,6 +39,11 @@ class TrackingMetricsAccumulator {
   double max_error_ = 0.0, sum_error_ = 0.0, max_error_settled_ = 0.0, max_u_ = 0.0;
   std::uint64_t n_ = 0, saturated_ = 0;
   double xd_cos_ = 0.0, xd_sin_ = 0.0, x1_cos_ = 0.0, x1_sin_ = 0.0;
+  // cos and sin of omega*t for the newest sample, and the rotation by the
+  // step between samples that carries them on (tracking_metrics.cpp).
+  void advance_phase(double t);
+  double cos_ = 1.0, sin_ = 0.0, t_prev_ = 0.0, step_ = 0.0, step_cos_ = 1.0, step_sin_ = 0.0;
+  int since_sync_ = 0;  // samples since cos_, sin_ were computed directly; 0 = never
 };
 
 }  // namespace ehs::sim
