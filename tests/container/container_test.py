@@ -126,6 +126,7 @@ def test_image(args):
 
 
 def test_compose_config(args):
+    h.require_enabled()
     compose = h.compose_command()
     if compose is None:
         raise h.Skip("no docker compose plugin or docker-compose on PATH")

@@ -51,10 +51,14 @@ def run(args, timeout, check=True, capture=True, env=None):
     return res
 
 
-def require_engine():
-    """Raises Skip unless a Docker CLI and engine answer within a bound."""
+def require_enabled():
     if os.environ.get("EHS_CONTAINER_TESTS", "1") == "0":
         raise Skip("EHS_CONTAINER_TESTS=0 in the environment")
+
+
+def require_engine():
+    """Raises Skip unless a Docker CLI and engine answer within a bound."""
+    require_enabled()
     if shutil.which("docker") is None:
         raise Skip("no docker CLI on PATH")
     try:
@@ -71,11 +75,15 @@ def require_engine():
 
 def compose_command():
     """The compose CLI: the v2 plugin if present, else docker-compose v1."""
-    probe = subprocess.run(["docker", "compose", "version"], text=True,
-                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                           timeout=ENGINE_TIMEOUT_S)
-    if probe.returncode == 0:
-        return ["docker", "compose"]
+    if shutil.which("docker"):
+        try:
+            probe = subprocess.run(["docker", "compose", "version"],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                   timeout=ENGINE_TIMEOUT_S)
+            if probe.returncode == 0:
+                return ["docker", "compose"]
+        except subprocess.TimeoutExpired:
+            pass
     if shutil.which("docker-compose"):
         return ["docker-compose"]
     return None
@@ -148,8 +156,7 @@ class TestRun:
         self.projects.append((compose_argv, project))
 
     def __enter__(self):
-        signal.signal(signal.SIGTERM, _raise_interrupt)
-        signal.signal(signal.SIGINT, _raise_interrupt)
+        install_interrupt_handlers()
         self.sweep_stale()
         return self
 
@@ -206,6 +213,13 @@ def _raise_interrupt(signum, _frame):
     raise KeyboardInterrupt("signal %d" % signum)
 
 
+def install_interrupt_handlers():
+    """SIGTERM and SIGINT unwind the stack, so every teardown and the kill of
+    a running docker command (subprocess.run does it) still happen."""
+    signal.signal(signal.SIGTERM, _raise_interrupt)
+    signal.signal(signal.SIGINT, _raise_interrupt)
+
+
 def main(tests, argv):
     """Runs the test named argv[0] (a function of args) and maps the outcome to
     the exit codes ctest reads: 0 pass, 1 fail, 77 skipped."""
@@ -220,6 +234,7 @@ def main(tests, argv):
     parser.add_argument("--build-timeout", type=int,
                         default=int(os.environ.get("EHS_CONTAINER_BUILD_TIMEOUT", "1500")))
     args = parser.parse_args(argv)
+    install_interrupt_handlers()
     start = time.monotonic()
     try:
         tests[args.test](args)
