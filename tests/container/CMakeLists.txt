@@ -8,7 +8,8 @@ set(EHS_CONTAINER_IMAGE "ehs-rig:ctest" CACHE STRING "Image tag the container te
 
 # The image must ship every rig program this build makes.
 set(expect)
-foreach(prog ehs-sim ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor ehs-recorder ehsctl)
+foreach(prog ehs-sim ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor ehs-report
+    ehs-recorder ehsctl)
   if(TARGET ${prog})
     list(APPEND expect --expect ${prog})
   endif()
