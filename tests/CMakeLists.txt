@@ -16,3 +16,16 @@ foreach(dir config plant_sim controller supervisor recording sim services dashbo
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The control law, the plant and the safety logic stay middleware-free
+# (style lesson 1): the configure fails if one of them links Fast DDS.
+foreach(lib ehs_controller ehs_plant_sim ehs_supervisor)
+  if(TARGET ${lib})
+    get_target_property(links ${lib} LINK_LIBRARIES)
+    foreach(dep ${links})
+      if(dep MATCHES "fastrtps|fastcdr|ehs_topic|ehs_rig")
+        message(FATAL_ERROR "${lib} must not link DDS code (found ${dep})")
+      endif()
+    endforeach()
+  endif()
+endforeach()

@@ -10,10 +10,3 @@ ehs_add_test(controller_tests
   LIBS ehs_controller ehs_plant_sim ehs_config
   LABELS unit)
 
-# The control law must stay middleware-free (style lesson 1).
-get_target_property(ehs_controller_links ehs_controller LINK_LIBRARIES)
-foreach(lib ${ehs_controller_links})
-  if(lib MATCHES "fastrtps|fastcdr")
-    message(FATAL_ERROR "ehs_controller must not link Fast DDS (found ${lib})")
-  endif()
-endforeach()
