@@ -5,6 +5,7 @@
 //   ehs-plant --scenario FILE [--rig FILE] [--domain N] [--trace-out FILE]
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include "services/app/rig_config.h"
@@ -77,6 +78,8 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
     node.poll(now);
     std::this_thread::sleep_for(kLockstepPoll);
   }
+  const auto loop_start = std::chrono::steady_clock::now();
+  const std::uint64_t first_sample = node.current_sample();
   if (s.lockstep) {
     while (!stopped && !node.finished()) {
       if (stop_requested() || out_of_time()) {
@@ -112,6 +115,14 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
 
   // deactivate: the plant has no command any more; record and report.
   commands.reset();
+  const double loop_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
+  const std::uint64_t stepped = node.current_sample() - first_sample;
+  char rate[160];
+  std::snprintf(rate, sizeof rate, "stepped %llu samples in %.3f s after the start-up handshake (%.0f samples/s)",
+                static_cast<unsigned long long>(stepped), loop_s,
+                loop_s > 0 ? static_cast<double>(stepped) / loop_s : 0.0);
+  log_line(kName, rate);
   const std::int64_t now = wall_clock_ns();
   const msg::TimingStats final_stats = node.stats(now, true);
   report.stats(final_stats);

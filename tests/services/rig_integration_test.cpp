@@ -234,3 +234,29 @@ TEST(RigIntegration, KilledControllerInLockstepIsDetectedAndTheValveGoesSafe) {
 
 }  // namespace
 }  // namespace ehs::services
+
+namespace ehs::services {
+namespace {
+
+// A topic that never delivers its first sample: each service says which one
+// and exits with status 3 after the rig's startup timeout.
+TEST(RigIntegration, StartupTimeoutNamesTheMissingTopic) {
+  const std::string dir = ts::make_temp_dir();
+  ts::write_text(dir + "/rig.pbtxt", "timing { startup_timeout_s: 0.5 }\n");
+  struct Case {
+    const char* service;
+    const char* says;
+  };
+  for (const Case& c : {Case{"ehs-plant", "no ehs/valve_command for sample 0 within 0.5 s"},
+                        Case{"ehs-filter", "no ehs/sensor_sample within 0.5 s"},
+                        Case{"ehs-controller", "no ehs/filtered_state within 0.5 s"},
+                        Case{"ehs-supervisor", "within 0.5 s"}}) {
+    const ts::Output out = ts::run({ts::bin(c.service), "--rig", dir + "/rig.pbtxt", "--domain", "160"},
+                                   dir + "/" + c.service + ".log", 30);
+    EXPECT_EQ(out.exit_code, 3) << c.service << ": " << out.text;
+    EXPECT_NE(out.text.find(c.says), std::string::npos) << c.service << ": " << out.text;
+  }
+}
+
+}  // namespace
+}  // namespace ehs::services
