@@ -204,7 +204,8 @@ void HydraulicPlant::integrate_span(double u_ma, double t0, double span) {
     const double h = i + 1 < n ? h_ : last;
     // One sub-step from t of length h, split where the spool crosses zero.
     double f_smooth1 = 0.0;
-    PlantState next = rk4<kLag, kSines>(params_, load_, x, u_ma, t, h, f_steps, f_smooth, &f_smooth1);
+    PlantState next =
+        rk4<kLag, kSines>(params_, load_, x, u_ma, t, h, f_steps, f_smooth, &f_smooth1);
     if (kLag && (next.spool_ma >= 0.0) != (x.spool_ma >= 0.0)) {
       // The spool crossed zero, where the slope of the flows in xv jumps (the
       // index function of eq. 3 switches edges). RK4 across that kink loses

@@ -13,11 +13,4 @@ CurrentSaturation::CurrentSaturation(double limit_ma) : limit_ma_(limit_ma) {
   }
 }
 
-LimitedValue CurrentSaturation::enforce(double u_ma) const {
-  if (std::isnan(u_ma)) return {0.0, true};
-  if (u_ma > limit_ma_) return {limit_ma_, true};
-  if (u_ma < -limit_ma_) return {-limit_ma_, true};
-  return {u_ma, false};
-}
-
 }  // namespace ehs::supervisor

@@ -6,6 +6,10 @@
 //   p2 >= p_max or p1 < p_min  ->  u >= 0
 // Both at once -> u = 0. A NaN u_ma or non-finite pressures give 0 mA (limited).
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "idl/ehs_supervisor.pb.h"
 #include "supervisor/limited_value.h"
 
@@ -22,5 +26,16 @@ class PressureLimiter {
   double max_pa_;
   double min_pa_;
 };
+
+// Inline: the supervisor runs these on every sample.
+inline LimitedValue PressureLimiter::enforce(double u_ma, double p1, double p2) const {
+  if (!enabled_) return {u_ma, false};
+  if (std::isnan(u_ma) || !std::isfinite(p1) || !std::isfinite(p2)) return {0.0, true};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double hi = (p1 >= max_pa_ || p2 < min_pa_) ? 0.0 : kInf;
+  const double lo = (p2 >= max_pa_ || p1 < min_pa_) ? 0.0 : -kInf;
+  const double out = std::clamp(u_ma, lo, hi);
+  return {out, out != u_ma};
+}
 
 }  // namespace ehs::supervisor

@@ -14,6 +14,10 @@
 // one the piston is moving toward wins.
 // A positive current extends the piston (model doc eq. 3).
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "idl/ehs_supervisor.pb.h"
 #include "supervisor/limited_value.h"
 
@@ -38,5 +42,34 @@ class StrokeLimiter {
   double i_brake_;
   double band_m_;
 };
+
+// Inline: the supervisor runs these on every sample.
+inline double StrokeLimiter::stopping_distance(double speed) const {
+  return speed * t_reaction_ + speed * speed / (2.0 * a_brake_);
+}
+
+inline LimitedValue StrokeLimiter::enforce(double u_ma, double x1, double x2) const {
+  if (!enabled_) return {u_ma, false};
+  if (std::isnan(u_ma) || !std::isfinite(x1) || !std::isfinite(x2)) return {0.0, true};
+
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double hi = kInf;   // upper bound on u from the upper limit
+  double lo = -kInf;  // lower bound on u from the lower limit
+  const double stop_up = x1 + stopping_distance(std::max(x2, 0.0));
+  const double stop_down = x1 - stopping_distance(std::max(-x2, 0.0));
+  if (stop_up >= max_m_ && x2 > 0.0) {
+    hi = -i_brake_;
+  } else if (stop_up >= max_m_ - band_m_) {
+    hi = 0.0;
+  }
+  if (stop_down <= min_m_ && x2 < 0.0) {
+    lo = i_brake_;
+  } else if (stop_down <= min_m_ + band_m_) {
+    lo = 0.0;
+  }
+
+  const double out = lo > hi ? (x2 > 0.0 ? hi : x2 < 0.0 ? lo : 0.0) : std::clamp(u_ma, lo, hi);
+  return {out, out != u_ma};
+}
 
 }  // namespace ehs::supervisor

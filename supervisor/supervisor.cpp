@@ -80,22 +80,22 @@ LimitedValue Supervisor::limit_safety(double u_ma) {
   LimitedValue v{u_ma, false};
   if (const auto& m = measurement_.newest()) {
     v = stroke_.enforce(v.u_ma, m->x1, m->x2);
-    counters_.stroke_limited += v.limited ? 1 : 0;
+    out_.counters.stroke_limited += v.limited ? 1 : 0;
     limited = limited || v.limited;
     v = pressure_.enforce(v.u_ma, m->p1, m->p2);
-    counters_.pressure_limited += v.limited ? 1 : 0;
+    out_.counters.pressure_limited += v.limited ? 1 : 0;
     limited = limited || v.limited;
   } else {
     v = {0.0, u_ma != 0.0};  // nothing to judge the command by
   }
   v = saturation_.enforce(v.u_ma);
-  counters_.saturated += v.limited ? 1 : 0;
+  out_.counters.saturated += v.limited ? 1 : 0;
   return {v.u_ma, limited || v.limited};
 }
 
 LimitedValue Supervisor::limit_request(double u_ma, double dt_s) {
   const LimitedValue slewed = slew_.enforce(u_ma, last_u_ma_, dt_s);
-  counters_.slew_limited += slewed.limited ? 1 : 0;
+  out_.counters.slew_limited += slewed.limited ? 1 : 0;
   const LimitedValue v = limit_safety(slewed.u_ma);
   return {v.u_ma, slewed.limited || v.limited};
 }
@@ -106,7 +106,7 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
     throw std::invalid_argument("Supervisor::step: t went back from " + time_text(*last_t_) +
                                 " to " + time_text(in.t));
   }
-  ++counters_.steps;
+  ++out_.counters.steps;
   // out_ is reused: every field below is set for this step (the strings at
   // the end, only when they changed).
   SupervisorOutput& out = out_;
@@ -120,8 +120,8 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   // 1. Validate what arrived.
   if (in.measurement) {
     if (const auto r = measurement_.update(*in.measurement)) {
-      ++(*r == MeasurementRejection::kNonFinite ? counters_.measurements_non_finite
-                                                 : counters_.measurements_out_of_order);
+      ++(*r == MeasurementRejection::kNonFinite ? out_.counters.measurements_non_finite
+                                                 : out_.counters.measurements_out_of_order);
     }
   }
   const bool measurement_valid = measurement_.valid_at(in.t);
@@ -129,13 +129,13 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   bool fresh = false;
   if (in.request) {
     if (const auto r = requests_.check(*in.request, in.t)) {
-      ++counters_.requests_rejected[static_cast<std::size_t>(*r)];
+      ++out_.counters.requests_rejected[static_cast<std::size_t>(*r)];
       out.request_rejected = r;
       last_rejection_ = r;
     } else {
       fresh = true;
       last_valid_request_ = *in.request;
-      ++counters_.requests_accepted;
+      ++out_.counters.requests_accepted;
     }
   }
   const bool requests_fresh =
@@ -146,7 +146,7 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   MissPhase phase = MissPhase::kFresh;
   if (state_.mode == Mode::kRunning) {
     phase = misses_.record(fresh);
-    if (!fresh) ++counters_.missed_requests;
+    if (!fresh) ++out_.counters.missed_requests;
     if (phase == MissPhase::kEscalate) {
       mi.missed = config_.miss_policy().escalation() == config::MissPolicy::HOLD
                       ? MissEscalation::kHold
@@ -165,8 +165,10 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   mi.known_laws = &laws_;
   MachineEffects ms = advance(state_, mi);
   if (!ms.fired.empty()) out_text_stale_ = true;
-  if (ms.ack) ++(ms.ack->accepted ? counters_.commands_accepted : counters_.commands_rejected);
-  if (ms.new_fault) ++counters_.faults_latched;
+  if (ms.ack) {
+    ++(ms.ack->accepted ? out_.counters.commands_accepted : out_.counters.commands_rejected);
+  }
+  if (ms.new_fault) ++out_.counters.faults_latched;
   if (ms.started_running) {
     misses_.reset();
     phase = fresh ? MissPhase::kFresh : MissPhase::kHoldLast;  // start's guard saw a fresh one
@@ -183,7 +185,7 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
 
   // 4. The command by mode, 5. through the limits.
   const auto safe_state = [&]() {
-    ++counters_.safe_commands;
+    ++out_.counters.safe_commands;
     if (config_.safe_state() == config::SupervisorConfig::POSITION_HOLD && measurement_valid &&
         hold_position_m_) {
       const auto& m = *measurement_.newest();
@@ -203,7 +205,7 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
       out.source = CommandSource::kIdle;
       break;
     case Mode::kEstop:
-      ++counters_.safe_commands;
+      ++out_.counters.safe_commands;
       out.source = CommandSource::kSafeNull;
       break;
     case Mode::kHold:
@@ -215,7 +217,7 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
         safe_state();
       } else {
         const double requested = last_valid_request_ ? last_valid_request_->u_ma : 0.0;
-        if (phase == MissPhase::kHoldLast) ++counters_.held_commands;
+        if (phase == MissPhase::kHoldLast) ++out_.counters.held_commands;
         out.source = phase == MissPhase::kFresh ? CommandSource::kRequest
                                                 : CommandSource::kHeldRequest;
         const LimitedValue v = limit_request(requested, last_t_ ? in.t - *last_t_ : 0.0);
@@ -245,7 +247,6 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
     out_text_stale_ = false;
   }
   out.consecutive_misses = misses_.consecutive();
-  out.counters = counters_;
   return out;
 }
 

@@ -61,7 +61,7 @@ class Supervisor {
 
   Mode mode() const { return state_.mode; }
   const MachineState& state() const { return state_; }
-  const SupervisorCounters& counters() const { return counters_; }
+  const SupervisorCounters& counters() const { return out_.counters; }
   double current_limit_ma() const { return saturation_.limit_ma(); }
 
  private:
@@ -82,7 +82,6 @@ class Supervisor {
   FallbackPositionHold fallback_;
 
   MachineState state_;
-  SupervisorCounters counters_;
   std::optional<ValveRequest> last_valid_request_;
   std::optional<RequestRejection> last_rejection_;
   std::optional<double> hold_position_m_;  // captured on entering the safe state
@@ -90,7 +89,7 @@ class Supervisor {
   std::optional<double> last_t_;
   double last_u_ma_ = 0.0;
 
-  SupervisorOutput out_;
+  SupervisorOutput out_;        // its counters are the ones counted, not a copy
   bool out_text_stale_ = true;  // state_'s strings changed since out_ copied them
 };
 
