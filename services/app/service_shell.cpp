@@ -81,7 +81,15 @@ bool stop_requested() { return g_stop.load(); }
 
 void apply_realtime_priority(const config::RigConfig& rig, const char* service) {
   if (rig.realtime_priority() == 0) return;
-  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+  // MCL_ONFAULT: lock pages as they are touched instead of faulting in every
+  // mapping (8 MB thread stacks, DDS pools), which took each service from
+  // ~25 MB to ~110 MB resident.
+#ifdef MCL_ONFAULT
+  constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE | MCL_ONFAULT;
+#else
+  constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE;
+#endif
+  if (mlockall(kLockFlags) != 0) {
     log_line(service, std::string("mlockall refused: ") + std::strerror(errno));
   }
   sched_param p{};

@@ -27,6 +27,7 @@ TEST(RigRealTime, TenSecondsReportTimingAndTrackNearLockstep) {
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 10.0);
   ts::write_text(dir + "/rt.pbtxt",
                  "clock: REAL_TIME\n"
+                 "realtime_priority: 50\n"
                  "timing { max_missed_requests: 20 max_held_commands: 40 }\n");
   const ts::Output ls = ts::run({ts::bin("ehs-rig"), "run", scenario, "--domain", "170"},
                                 dir + "/ls.log");
