@@ -9,6 +9,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -31,6 +32,18 @@ inline std::string make_temp_dir() {
   if (mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;
   return pattern;
 }
+
+// A temporary directory, removed at the end of a test that passed (kept for
+// a look after a failure).
+struct ScopedDir {
+  ScopedDir() : path(make_temp_dir()) {}
+  ~ScopedDir() {
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(path);
+  }
+  ScopedDir(const ScopedDir&) = delete;
+  ScopedDir& operator=(const ScopedDir&) = delete;
+  std::string path;
+};
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);

@@ -27,7 +27,8 @@ struct KillRun {
 inline KillRun kill_controller(const std::string& rig_text, int domain, double duration_s,
                                double after_s) {
   KillRun r;
-  const std::string dir = make_temp_dir();
+  const ScopedDir tmp;
+  const std::string& dir = tmp.path;
   const std::string scenario = scenario_file(dir, "condition1_nominal.pbtxt", duration_s);
   write_text(dir + "/rig.pbtxt", rig_text);
   const std::string log = dir + "/rig.log";

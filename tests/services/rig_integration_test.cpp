@@ -22,7 +22,8 @@ namespace ts = testing_support;
 
 // ehs-rig run in lockstep gives the byte-identical trace of ehs-sim run.
 void expect_rig_equals_sim(const char* condition, int domain, bool noisy) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   std::vector<std::string> sim_args = {ts::sim_bin(), "run", "--scenario", condition,
                                        "--controller", "narc", "--out", dir + "/sim.csv"};
   std::vector<std::string> rig_args = {ts::bin("ehs-rig"), "run", condition, "--controller",
@@ -64,7 +65,8 @@ TEST(RigIntegration, LockstepNarcEqualsEhsSimBitForBitCondition3WithNoise) {
 // later. The plant re-sends sample 0 until the chain answers; the run equals
 // a normal one exactly.
 TEST(RigIntegration, LateStartedControllerJoinsAndTheRigProceeds) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 2.0);
   const std::string domain = "155";
   const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
@@ -134,7 +136,8 @@ TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
   const int domain = 156;
   ParticipantWatcher watcher(domain);
   ASSERT_TRUE(watcher.ok());
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   ts::write_text(dir + "/bad_rig.pbtxt", "clock: REAL_TIME\ntiming {\n  liveliness_lease_s: -1\n}\n");
   ts::write_text(dir + "/bad_scenario.pbtxt", "duration_s: 20\nsample_tim_s: 0.001\n");
   const std::string d = std::to_string(domain);
@@ -179,7 +182,8 @@ TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
 }
 
 TEST(RigIntegration, ServicesStopCleanlyOnSigtermAndSigint) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   int n = 0;
   for (const char* svc : {"ehs-plant", "ehs-filter", "ehs-controller", "ehs-supervisor"}) {
     for (int sig : {SIGTERM, SIGINT}) {
@@ -199,7 +203,8 @@ TEST(RigIntegration, ServicesStopCleanlyOnSigtermAndSigint) {
 // Lockstep over UDP with a discovery server started by the launcher, on a
 // port of its own: the same numbers as ehs-sim.
 TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 2.0);
   ts::write_text(dir + "/rig.pbtxt",
                  "clock: LOCKSTEP\ntransport: UDP\n"
@@ -241,7 +246,8 @@ namespace {
 // A topic that never delivers its first sample: each service says which one
 // and exits with status 3 after the rig's startup timeout.
 TEST(RigIntegration, StartupTimeoutNamesTheMissingTopic) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   ts::write_text(dir + "/rig.pbtxt", "timing { startup_timeout_s: 0.5 }\n");
   struct Case {
     const char* service;

@@ -23,7 +23,8 @@ double number(const std::string& text, const std::string& key) {
 // loaded CI machine (20 missed requests) so an overload shows up as late and
 // lost samples in the statistics, not as a safe-state trip.
 TEST(RigRealTime, TenSecondsReportTimingAndTrackNearLockstep) {
-  const std::string dir = ts::make_temp_dir();
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 10.0);
   ts::write_text(dir + "/rt.pbtxt",
                  "clock: REAL_TIME\n"
