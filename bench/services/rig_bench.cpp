@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -135,5 +136,6 @@ int main(int argc, char** argv) {
     std::printf("  %-15s %12.1f %12.2f %14.1f\n", svc.c_str(),
                 static_cast<double>(p.peak_rss_kb) / 1024.0, p.cpu_s, 100.0 * p.cpu_s / wall);
   }
+  std::filesystem::remove_all(dir);
   return 0;
 }
