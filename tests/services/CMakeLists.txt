@@ -1,6 +1,9 @@
 # services/: unit tests without DDS (conversions, timing, rig config, the
 # in-memory bus and the loop logic on it) and multi-process integration tests
 # (label `integration`, each on its own DDS domain so they run in parallel).
+if(NOT TARGET ehs_rig_base)
+  return()  # EHS_BUILD_DDS=OFF: services/ is not built
+endif()
 ehs_add_test(services_base_test
   SOURCES conversions_test.cpp timing_classifier_test.cpp latency_histogram_test.cpp
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
