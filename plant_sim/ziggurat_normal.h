@@ -41,9 +41,9 @@ class ZigguratNormal {
   double operator()(Generator64& g) {
     for (;;) {
       const std::uint64_t bits = g();
-      const unsigned i = static_cast<unsigned>(bits & 0xffu);
-      const bool negative = ((bits >> 8) & 1u) != 0;
-      const double x = static_cast<double>(bits >> 11) * kTwoPowMinus53 * t_->x[i];
+      const auto i = static_cast<unsigned>(bits & kLayerMask);
+      const bool negative = ((bits >> kSignBit) & 1u) != 0;
+      const double x = static_cast<double>(bits >> kMagnitudeShift) * kTwoPowMinus53 * t_->x[i];
       // Inside the part of layer i that lies wholly under f: the common case.
       if (x < t_->x[i + 1]) return negative ? -x : x;
       if (i == 0) {
@@ -57,12 +57,16 @@ class ZigguratNormal {
   }
 
  private:
+  // Bits of a draw: layer index (0-7), sign (8), 53-bit magnitude (11-63).
+  static constexpr std::uint64_t kLayerMask = kLayers - 1;
+  static constexpr int kSignBit = 8;
+  static constexpr int kMagnitudeShift = 11;
   static constexpr double kTwoPowMinus53 = 1.0 / 9007199254740992.0;
 
   // Uniform on [0, 1) with 53 random bits.
   template <class Generator64>
   static double uniform(Generator64& g) {
-    return static_cast<double>(g() >> 11) * kTwoPowMinus53;
+    return static_cast<double>(g() >> kMagnitudeShift) * kTwoPowMinus53;
   }
 
   // Marsaglia's tail method: r + x with x exponential(r), accepted with
