@@ -1,5 +1,6 @@
 #include "services/app/service_shell.h"
 
+#include <fcntl.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -19,6 +20,22 @@ namespace ehs::services {
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::string g_health_file;  // NOLINT: set once by service_main before any reporter
+
+// Rewrites the health file so its mtime is now; the content is for people.
+void touch_health(const std::string& service) {
+  if (g_health_file.empty()) return;
+  const int fd = ::open(g_health_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return;
+  const std::string line = service + " healthy\n";
+  const ssize_t n = ::write(fd, line.data(), line.size());
+  static_cast<void>(n);
+  ::close(fd);
+}
+
+void clear_health() {
+  if (!g_health_file.empty()) ::unlink(g_health_file.c_str());
+}
 
 extern "C" void on_stop_signal(int /*sig*/) { g_stop.store(true); }
 
@@ -37,6 +54,8 @@ void add_service_options(CLI::App& app, ServiceOptions& o, bool with_trace, bool
   if (with_trace) {
     app.add_option("--trace-out", o.trace_out, "Write this process's run record (CSV) when done");
   }
+  app.add_option("--health-file", o.health_file,
+                 "Keep this file fresh while every input delivers (for container health checks)");
   if (with_law) {
     app.add_option("--controller", o.law, "Control law: pid, drc or narc")->capture_default_str();
   }
@@ -100,12 +119,45 @@ void apply_realtime_priority(const config::RigConfig& rig, const char* service) 
   }
 }
 
+void set_health_file(const std::string& path) { g_health_file = path; }
+
 ServiceReporter::ServiceReporter(DdsParticipant& dds, std::string service)
     : service_(std::move(service)),
       state_(dds.publisher<msg::ServiceState>(topics::kServiceState, TopicKind::kState)),
-      stats_(dds.publisher<msg::TimingStats>(topics::kTimingStats, TopicKind::kState)) {}
+      stats_(dds.publisher<msg::TimingStats>(topics::kTimingStats, TopicKind::kState)) {
+  clear_health();  // a file left by an earlier run of this container says nothing
+}
+
+ServiceReporter::~ServiceReporter() { clear_health(); }
+
+void ServiceReporter::judge_health(const msg::TimingStats& s) {
+  if (!active_ || s.final_report()) {
+    clear_health();
+    return;
+  }
+  InputHealth* in = nullptr;
+  for (auto& i : inputs_) {
+    if (i.topic == s.topic().to_string()) in = &i;
+  }
+  if (in == nullptr) {
+    inputs_.push_back(InputHealth{s.topic().to_string(), 0, 0, false});
+    in = &inputs_.back();
+  }
+  in->ok = s.received() > in->received && s.liveliness_lost() == in->liveliness_lost;
+  in->received = s.received();
+  in->liveliness_lost = s.liveliness_lost();
+  bool all_ok = true;
+  for (const auto& i : inputs_) all_ok = all_ok && i.ok;
+  if (all_ok) {
+    touch_health(service_);
+  } else {
+    clear_health();
+  }
+}
 
 void ServiceReporter::state(msg::LifecycleState s, const std::string& detail) {
+  active_ = s == msg::LIFECYCLE_ACTIVE;
+  if (!active_) clear_health();
   msg::ServiceState m;
   m.service(service_);
   m.pid(static_cast<long long>(getpid()));
@@ -115,7 +167,10 @@ void ServiceReporter::state(msg::LifecycleState s, const std::string& detail) {
   state_->publish(m);
 }
 
-void ServiceReporter::stats(const msg::TimingStats& s) { stats_->publish(s); }
+void ServiceReporter::stats(const msg::TimingStats& s) {
+  stats_->publish(s);
+  judge_health(s);
+}
 
 bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
                        const std::function<bool(std::int64_t now_ns)>& body) {
@@ -145,6 +200,7 @@ int service_main(const char* name, int argc, char** argv, bool with_trace, bool 
   add_service_options(app, o, with_trace, with_law);
   CLI11_PARSE(app, argc, argv);
   install_stop_signals();
+  set_health_file(o.health_file);
   ServiceConfig c;
   try {
     c = configure_service(o);

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -42,6 +43,7 @@ struct ServiceOptions {
   double duration_s = 0;      // wall-clock limit, 0 = none
   std::string trace_out;      // plant, controller: the run record for ehs-rig
   std::string law = "narc";   // controller only
+  std::string health_file;    // touched while healthy (see ServiceReporter), "" = none
 };
 
 struct ServiceConfig {
@@ -64,18 +66,39 @@ bool stop_requested();
 // a refusal on stderr and carries on.
 void apply_realtime_priority(const config::RigConfig& rig, const char* service);
 
+// The file --health-file names ("" = none); set by service_main.
+void set_health_file(const std::string& path);
+
 // Publishes this process's lifecycle state and timing statistics.
+//
+// Health (for container health checks, docs/containers.md): while ACTIVE, each
+// periodic stats report judges its input topic; the health file is rewritten
+// (fresh mtime) when every input reported so far received new samples since
+// its previous report without losing the writer's liveliness, and removed
+// otherwise and on any other lifecycle state. A checker treats a file older
+// than a few stats periods as unhealthy (a hung loop stops reporting).
 class ServiceReporter {
  public:
   ServiceReporter(DdsParticipant& dds, std::string service);
+  ~ServiceReporter();
   void state(msg::LifecycleState s, const std::string& detail);
   void stats(const msg::TimingStats& s);
   const std::string& service() const { return service_; }
 
  private:
+  struct InputHealth {
+    std::string topic;
+    unsigned long long received = 0;
+    unsigned long long liveliness_lost = 0;
+    bool ok = false;
+  };
+  void judge_health(const msg::TimingStats& s);
+
   std::string service_;
   std::unique_ptr<Publisher<msg::ServiceState>> state_;
   std::unique_ptr<Publisher<msg::TimingStats>> stats_;
+  bool active_ = false;
+  std::vector<InputHealth> inputs_;
 };
 
 // Runs `body` every `period` until a stop signal, the wall-clock limit, or
