@@ -17,7 +17,9 @@
 #   EHS_IMAGE       image to run (default ehs-rig:latest, built from docker/Dockerfile)
 #   EHS_DOMAIN_ID   DDS domain id (default 0); --domain overrides the rig file
 #   EHS_RIG         rig config: clock, transport, discovery, timing (a path in
-#                   the container or a name in configs/; default rig/realtime_udp.pbtxt)
+#                   the container or a name in configs/; default
+#                   rig/realtime_udp_container.pbtxt; rig/lockstep_udp.pbtxt
+#                   gives the ehs-sim trajectory bit for bit)
 #   EHS_SCENARIO    scenario file (default condition1_nominal.pbtxt)
 #   EHS_GAINS       gains preset or ControllerConfig file (default stable, as ehs-sim)
 #   EHS_CONTROLLER  control law of ehs-controller: pid, drc or narc (default narc)
@@ -41,33 +43,43 @@ x-ehs-service: &ehs-service
   security_opt: ["no-new-privileges:true"]
   stop_signal: SIGTERM
   stop_grace_period: 5s
-  # The service is PID 1 and handles SIGTERM itself. Healthy while its process
-  # runs and is not stopped (SIGSTOP) or a zombie: a frozen loop is unhealthy.
+  # The health file lives on a tmpfs (the root filesystem is read-only).
+  tmpfs: ["/run/ehs:size=64k,uid=10001,gid=10001,mode=0755"]
+  # Healthy = the service's loop is alive AND every input topic delivered new
+  # samples within the last stats period without a liveliness loss: the
+  # service rewrites /run/ehs/healthy on each stats report (stats_period_s,
+  # 1 s) when that holds and removes it otherwise (--health-file,
+  # services/app/service_shell.h). Older than 3 s = a hung loop. So a
+  # supervisor whose controller died, or a controller cut off the network, is
+  # unhealthy; a service still waiting for its peers is "starting"
+  # (start_period covers the rig file's 30 s startup_timeout_s).
   healthcheck:
-    test: ["CMD-SHELL", "read -r _ _ s _ </proc/1/stat && [ \"$$s\" != T ] && [ \"$$s\" != t ] && [ \"$$s\" != Z ]"]
+    test: ["CMD-SHELL", "f=/run/ehs/healthy; [ -f $$f ] && [ $$(( $$(date +%s) - $$(stat -c %Y $$f) )) -le 3 ]"]
     interval: 2s
     timeout: 1s
     retries: 2
-    start_period: 2s
+    start_period: 35s
 
 services:
   supervisor:
     <<: *ehs-service
     command:
       - ehs-supervisor
-      - --rig=${EHS_RIG:-rig/realtime_udp.pbtxt}
+      - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
 
   controller:
     <<: *ehs-service
     command:
       - ehs-controller
-      - --rig=${EHS_RIG:-rig/realtime_udp.pbtxt}
+      - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
       - --controller=${EHS_CONTROLLER:-narc}
       - --trace-out=/var/lib/ehs/recordings/controller.csv
     volumes:
@@ -77,27 +89,28 @@ services:
     <<: *ehs-service
     command:
       - ehs-filter
-      - --rig=${EHS_RIG:-rig/realtime_udp.pbtxt}
+      - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
 
-  # Started last: sample 0 waits for its command only startup_timeout_s.
+  # Started last, right after the others (not after they are healthy: their
+  # health needs the plant's samples). Sample 0 waits for the whole chain,
+  # startup_timeout_s at most; the others wait as long for their first input.
   plant:
     <<: *ehs-service
     command:
       - ehs-plant
-      - --rig=${EHS_RIG:-rig/realtime_udp.pbtxt}
+      - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
       - --trace-out=/var/lib/ehs/recordings/plant.csv
     volumes:
       - recordings:/var/lib/ehs/recordings
-    depends_on:
-      supervisor: {condition: service_healthy}
-      controller: {condition: service_healthy}
-      filter: {condition: service_healthy}
+    depends_on: [supervisor, controller, filter]
 
 networks:
   # The project's own bridge: no port is published, so nothing outside reaches
