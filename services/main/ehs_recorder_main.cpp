@@ -1,0 +1,163 @@
+// ehs-recorder: subscribes to every rig topic and writes one recording
+// (docs/recording.md) that ehs-report reads like an ehs-sim one.
+//
+//   ehs-recorder --out FILE [--scenario FILE] [--controller narc] [--gains stable]
+//                [--rig FILE] [--domain N] [--label TEXT]
+//                [--flush-records N] [--flush-sample-time S] [--flush-period S] [--fsync]
+//
+// The scenario, law and gains only fill the header (the recorder records what
+// the rig publishes). Everything, the flush policy and the output file
+// included, is checked before joining the domain: a bad value exits 2.
+// SIGINT/SIGTERM stop it cleanly (file flushed and closed, exit 0). A kill -9
+// loses at most what the flush policy buffers (docs/recording.md).
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "recording/flush_policy.h"
+#include "recording/record_writer.h"
+#include "recording/recording_error.h"
+#include "services/app/rig_config.h"
+#include "services/app/service_shell.h"
+#include "services/recorder/recorder_node.h"
+#include "services/recorder/rig_header.h"
+#include "services/timing/wall_clock.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+namespace {
+
+constexpr const char* kName = "ehs-recorder";
+constexpr std::chrono::milliseconds kPoll{10};
+// Wall-clock flush: a stalled rig (no new plant time) still reaches the
+// kernel within this period.
+constexpr double kDefaultFlushPeriodS = 0.5;
+
+struct RecorderOptions {
+  std::string out;
+  std::string label;
+  recording::FlushPolicy flush;
+  double flush_period_s = kDefaultFlushPeriodS;
+};
+
+int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const RecorderOptions& ro,
+                 recording::RecordWriter& writer) {
+  recorder::RecorderNode node(writer);
+  DdsParticipant dds(c.rig, c.qos_file, kName);
+  ServiceReporter report(dds, kName);
+  std::vector<std::unique_ptr<Subscription>> subs;
+  auto add = [&](auto* tag, const char* topic, TopicKind kind, auto on_sample) {
+    using M = std::remove_pointer_t<decltype(tag)>;
+    subs.push_back(dds.subscribe<M>(
+        topic, kind, [on_sample](const M& m, std::int64_t) { on_sample(m); }));
+  };
+  add(static_cast<msg::SensorSample*>(nullptr), topics::kSensorSample, TopicKind::kLoop,
+      [&node](const msg::SensorSample& m) { node.on_sensor(m); });
+  add(static_cast<msg::FilteredState*>(nullptr), topics::kFilteredState, TopicKind::kLoop,
+      [&node](const msg::FilteredState& m) { node.on_filtered(m); });
+  add(static_cast<msg::ValveRequest*>(nullptr), topics::kValveRequest, TopicKind::kLoopRequest,
+      [&node](const msg::ValveRequest& m) { node.on_request(m); });
+  add(static_cast<msg::ValveCommand*>(nullptr), topics::kValveCommand, TopicKind::kLoop,
+      [&node](const msg::ValveCommand& m) { node.on_command(m); });
+  add(static_cast<msg::SupervisorStatus*>(nullptr), topics::kSupervisorStatus, TopicKind::kState,
+      [&node](const msg::SupervisorStatus& m) { node.on_status(m); });
+  add(static_cast<msg::ModeCommand*>(nullptr), topics::kModeCommand, TopicKind::kCommand,
+      [&node](const msg::ModeCommand& m) { node.on_mode_command(m); });
+  add(static_cast<msg::ModeAck*>(nullptr), topics::kModeAck, TopicKind::kState,
+      [&node](const msg::ModeAck& m) { node.on_mode_ack(m); });
+  add(static_cast<msg::TimingStats*>(nullptr), topics::kTimingStats, TopicKind::kState,
+      [&node](const msg::TimingStats& m) { node.on_timing(m); });
+  add(static_cast<msg::ServiceState*>(nullptr), topics::kServiceState, TopicKind::kState,
+      [&node](const msg::ServiceState& m) { node.on_service_state(m); });
+  report.state(msg::LIFECYCLE_ACTIVE, ro.out);
+  log_line(kName, "recording to " + ro.out);
+
+  const std::int64_t flush_ns = to_ns(ro.flush_period_s);
+  std::int64_t next_flush = wall_clock_ns() + flush_ns;
+  bool failed = false;
+  run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+    if (now >= next_flush) {
+      node.flush();
+      next_flush = now + flush_ns;
+    }
+    failed = node.counts().failed > 0;
+    return !failed;
+  });
+  subs.clear();  // no handler runs after this
+  node.close();
+  const recorder::RecorderCounts n = node.counts();
+  const std::string summary = std::to_string(n.records) + " records written to " + ro.out +
+                              (n.failed ? ", " + std::to_string(n.failed) + " failed" : "");
+  log_line(kName, summary);
+  if (failed || n.failed > 0) {
+    const std::string what = "recording failed: " + node.first_error();
+    log_line(kName, what);
+    report.state(msg::LIFECYCLE_FAILED, what.substr(0, 255));
+    return kExitFailure;
+  }
+  report.state(msg::LIFECYCLE_INACTIVE, summary);
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace ehs::services
+
+int main(int argc, char** argv) {
+  namespace svc = ehs::services;
+  CLI::App app{"ehs-recorder: records every topic of the distributed EHS rig (docs/recording.md)"};
+  svc::ServiceOptions o;
+  svc::RecorderOptions ro;
+  svc::add_service_options(app, o, false, true);
+  app.add_option("--out", ro.out, "Recording to write (created or truncated)")->required();
+  app.add_option("--label", ro.label, "Name of the run in reports and plot legends");
+  app.add_option("--flush-records", ro.flush.max_records,
+                 "Flush after this many buffered records")->capture_default_str();
+  app.add_option("--flush-sample-time", ro.flush.max_sample_time_s,
+                 "Flush once the buffer spans this much plant time, s")->capture_default_str();
+  app.add_option("--flush-period", ro.flush_period_s,
+                 "Flush at least this often in wall-clock time, s")->capture_default_str();
+  app.add_flag("--fsync", ro.flush.sync_to_disk, "fsync after every flush (power loss)");
+  CLI11_PARSE(app, argc, argv);
+  svc::install_stop_signals();
+
+  // configure: every check, and the file itself, before joining the domain.
+  svc::ServiceConfig c;
+  std::unique_ptr<ehs::recording::RecordWriter> writer;
+  try {
+    c = svc::configure_service(o);
+    ro.flush.validate();
+    if (!(ro.flush_period_s > 0) || !std::isfinite(ro.flush_period_s)) {
+      throw std::invalid_argument("--flush-period must be a positive number of seconds, not " +
+                                  std::to_string(ro.flush_period_s));
+    }
+    ehs::services::recorder::RigRunInfo info;
+    info.software_version = EHS_VERSION;
+    info.start_time_unix_ns = svc::wall_clock_ns();
+    info.law = o.law;
+    info.gains_preset = o.gains;
+    info.label = ro.label;
+    writer = std::make_unique<ehs::recording::RecordWriter>(
+        ro.out, ehs::services::recorder::rig_header(c.scenario, c.rig, info), ro.flush);
+  } catch (const std::exception& e) {
+    svc::log_line(svc::kName, std::string("configuration error: ") + e.what());
+    return svc::kExitConfig;
+  }
+  try {
+    svc::apply_realtime_priority(c.rig, svc::kName);
+    return svc::run_recorder(o, c, ro, *writer);
+  } catch (const svc::DdsError& e) {
+    svc::log_line(svc::kName, std::string("DDS: ") + e.what());
+    return svc::kExitMiddleware;
+  } catch (const std::exception& e) {
+    svc::log_line(svc::kName, e.what());
+    return svc::kExitFailure;
+  }
+}
