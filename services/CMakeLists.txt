@@ -73,3 +73,16 @@ target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)
 # The launcher starts the services from its own directory.
 add_dependencies(ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor)
 install(TARGETS ehs-rig RUNTIME DESTINATION bin)
+
+# --- The recorder (docs/recording.md): conversion unit and loop logic without
+# DDS (ehs_rig_recorder), the executable with it.
+add_library(ehs_rig_recorder STATIC
+  recorder/topic_records.cpp
+  recorder/recorder_node.cpp
+  recorder/rig_header.cpp)
+target_link_libraries(ehs_rig_recorder PUBLIC ehs_rig_base ehs_recording ehs_sim_recording
+  PRIVATE ehs_warnings)
+add_executable(ehs-recorder main/ehs_recorder_main.cpp)
+target_link_libraries(ehs-recorder PRIVATE ehs_rig_recorder ehs_rig_dds ehs_warnings)
+target_compile_definitions(ehs-recorder PRIVATE EHS_VERSION="${PROJECT_VERSION}")
+install(TARGETS ehs-recorder RUNTIME DESTINATION bin)
