@@ -23,6 +23,20 @@ add_test(NAME container.compose_config
   COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} compose-config
     --source-dir ${CMAKE_SOURCE_DIR})
 
+# The compose tests reuse the image container.image built in this ctest run
+# (fixture ehs_image: `ctest -R container.nominal` builds it first too).
+foreach(t nominal kill-controller disconnect restart)
+  string(REPLACE "-" "_" name ${t})
+  add_test(NAME container.${name}
+    COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} ${t}
+      --source-dir ${CMAKE_SOURCE_DIR} --image ${EHS_CONTAINER_IMAGE}
+      --log-dir ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(container.${name} PROPERTIES
+    FIXTURES_REQUIRED ehs_image LABELS container SKIP_RETURN_CODE 77
+    RESOURCE_LOCK docker_engine TIMEOUT 420)
+endforeach()
+set_tests_properties(container.image PROPERTIES FIXTURES_SETUP ehs_image)
+
 # A first image build takes minutes (base image, packages, full compile); the
 # script bounds each step below the ctest timeout so its teardown still runs.
 # One Docker engine: the container tests never run concurrently.

@@ -7,6 +7,17 @@
       network; teardown leaves no container, network or volume behind.
   container_test.py compose-config --source-dir DIR
       the compose files parse and name the services the rig needs.
+  container_test.py nominal --source-dir DIR [--image TAG]
+      docker/compose.yml in lockstep over UDP (rig/lockstep_udp.pbtxt), NARC on
+      the nominal scenario: the plant's record and the tracking metrics equal
+      ehs-sim's in-process run in the same image bit for bit.
+  container_test.py kill-controller | disconnect | restart --source-dir DIR
+      real time over UDP (rig/realtime_udp_container.pbtxt): the controller
+      container is killed / cut off the network and reconnected / crashed and
+      brought back by the restart policy; the supervisor's safe state, its log,
+      the health checks and the plant's record say what happened.
+  Every one of them tears down and checks that no container, network or
+  volume of its compose project is left.
 
 Exit codes: 0 passed, 1 failed, 77 skipped (printed as "SKIPPED: why").
 Environment: EHS_CONTAINER_TESTS=0 skips them all; EHS_DOCKER_BUILD_NETWORK
@@ -15,6 +26,7 @@ bounds the image build (seconds, default 1500).
 """
 
 import os
+import re
 import shutil
 import sys
 import time
@@ -30,6 +42,17 @@ RECORDINGS = "/var/lib/ehs/recordings"
 IMAGE_UID = "10001"         # docker/Dockerfile
 MIN_TRACE_LINES = 100       # a 1 kHz scenario of seconds writes thousands
 COMPOSE_SERVICES = ("plant", "filter", "controller", "supervisor")
+COMPOSE_UP_TIMEOUT_S = 120   # create network, volume, four containers
+LOCKSTEP_RUN_TIMEOUT_S = 300  # 20000 lockstep samples over UDP (~1 min measured)
+HEALTHY_TIMEOUT_S = 60       # rig file startup_timeout_s is 30
+FAULT_SEEN_TIMEOUT_S = 10    # safe state, health change after a fault
+RECOVER_TIMEOUT_S = 40       # restart policy + rejoin + a stats period
+REALTIME_END_TIMEOUT_S = 90  # the 20 s scenario, plus start-up
+POLL_S = 0.5
+SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
+SOURCE_SAFE = 1
+LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
+REALTIME_RIG = "rig/realtime_udp_container.pbtxt"
 
 
 def image_exists(tag):
@@ -147,7 +170,242 @@ def test_compose_config(args):
         h.log("%s: %s" % (name, " ".join(sorted(services))))
 
 
-TESTS = {"image": test_image, "compose-config": test_compose_config}
+class Rig:
+    """One docker/compose.yml project of a test run, driven with bounded calls."""
+
+    def __init__(self, t, args, name, rig, domain):
+        self.compose = h.compose_command()
+        if self.compose is None:
+            raise h.Skip("no docker compose plugin or docker-compose on PATH")
+        if not image_exists(args.image):
+            raise h.Failure("image %s missing: run the container.image test first" % args.image)
+        self.t, self.image = t, args.image
+        self.file = os.path.join(args.source_dir, "docker", "compose.yml")
+        self.project = t.name(name)
+        t.add_project(self.compose + ["-f", self.file], self.project)
+        self.env = dict(os.environ, EHS_IMAGE=args.image, EHS_RIG=rig,
+                        EHS_DOMAIN_ID=str(domain), EHS_CONTROLLER="narc", EHS_GAINS="stable",
+                        EHS_SCENARIO="condition1_nominal.pbtxt")
+        self.t0 = time.monotonic()
+
+    def dc(self, *argv, timeout=RUN_TIMEOUT_S, check=True):
+        return h.run(self.compose + ["-f", self.file, "-p", self.project] + list(argv),
+                     timeout, check=check, env=self.env)
+
+    def up(self):
+        self.dc("up", "-d", "--no-build", timeout=COMPOSE_UP_TIMEOUT_S)
+        self.t0 = time.monotonic()
+        h.log("[%s] up" % self.project)
+
+    def stamp(self):
+        return "t+%.1fs" % (time.monotonic() - self.t0)
+
+    def cid(self, service):
+        out = self.dc("ps", "-q", service).stdout.split()
+        if not out:
+            raise h.Failure("no container for service %s" % service)
+        return out[-1]
+
+    def inspect(self, service, fmt):
+        return h.run(["docker", "inspect", "--format", fmt, self.cid(service)],
+                     h.ENGINE_TIMEOUT_S).stdout.strip()
+
+    def health(self, service):
+        return self.inspect(service, "{{if .State.Health}}{{.State.Health.Status}}{{end}}")
+
+    def status(self, service):
+        """(status, exit code, restart count)"""
+        st, code, restarts = self.inspect(
+            service, "{{.State.Status}} {{.State.ExitCode}} {{.RestartCount}}").split()
+        return st, int(code), int(restarts)
+
+    def logs(self, service):
+        return self.dc("logs", "--no-color", service, check=False).stdout
+
+    def wait(self, what, pred, timeout):
+        """Polls pred() until true; fails naming what after timeout seconds."""
+        end = time.monotonic() + timeout
+        while True:
+            if pred():
+                h.log("[%s] %s: %s" % (self.project, self.stamp(), what))
+                return
+            if time.monotonic() > end:
+                self.dump()
+                raise h.Failure("not within %ds: %s" % (timeout, what))
+            time.sleep(POLL_S)
+
+    def wait_healthy(self, services, timeout):
+        self.wait("healthy: " + " ".join(services),
+                  lambda: all(self.health(s) == "healthy" for s in services), timeout)
+
+    def dump(self):
+        for s in COMPOSE_SERVICES:
+            try:
+                h.log("--- %s: %s, health %s" % (s, self.status(s), self.health(s)))
+            except h.Failure as e:
+                h.log("--- %s: %s" % (s, e))
+            h.log("\n".join(self.logs(s).splitlines()[-15:]))
+
+    def read_recording(self, name):
+        vol = "%s_recordings" % self.project
+        return docker_run(self.t, self.image, "cat", "%s/%s" % (RECORDINGS, name),
+                          extra=["-v", "%s:%s:ro" % (vol, RECORDINGS)]).stdout
+
+
+def read_csv(text):
+    lines = text.strip().splitlines()
+    header = lines[0].split(",")
+    return header, [dict(zip(header, line.split(","))) for line in lines[1:]]
+
+
+def tracking_metrics(xd, x1):
+    """max |e| and mean |e| in mm (as ehs-sim's M and mu, over the whole run)."""
+    err = [abs(a - b) * 1e3 for a, b in zip(xd, x1)]
+    return max(err), sum(err) / len(err)
+
+
+def test_nominal(args):
+    h.require_engine()
+    with h.TestRun("nominal") as t:
+        rig = Rig(t, args, "nominal", LOCKSTEP_RIG, 61)
+        rig.up()
+        rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited",
+                 LOCKSTEP_RUN_TIMEOUT_S)
+        st = rig.status("plant")
+        if st[1] != 0:
+            rig.dump()
+            raise h.Failure("plant exited %d" % st[1])
+        h.log("plant: %s" % [l for l in rig.logs("plant").splitlines() if "stepped" in l][-1:])
+        rig.dc("stop", "--timeout", "5", timeout=RUN_TIMEOUT_S)
+        _, plant = read_csv(rig.read_recording("plant.csv"))
+
+        vol = "%s_recordings" % rig.project
+        mount = ["-v", "%s:%s" % (vol, RECORDINGS)]
+        sim_out = docker_run(t, args.image, "ehs-sim", "run", "--scenario",
+                             "condition1_nominal.pbtxt", "--controller", "narc", "--gains",
+                             "stable", "--out", RECORDINGS + "/sim.csv", extra=mount).stdout
+        h.log("ehs-sim in the image: %s" % sim_out.strip().splitlines()[-1])
+        _, sim = read_csv(rig.read_recording("sim.csv"))
+
+        n = min(len(plant), len(sim))
+        if n < len(sim) - 1:
+            raise h.Failure("plant record has %d samples, ehs-sim %d" % (len(plant), len(sim)))
+        for i in range(n):
+            for col in ("x1", "x2", "p1", "p2", "u"):
+                if float(plant[i][col]) != float(sim[i][col]):
+                    raise h.Failure("sample %d, %s: rig %s, ehs-sim %s (t=%s)"
+                                    % (i, col, plant[i][col], sim[i][col], sim[i]["t"]))
+        xd = [float(r["xd"]) for r in sim[:n]]
+        rig_m = tracking_metrics(xd, [float(r["x1"]) for r in plant[:n]])
+        sim_m = tracking_metrics(xd, [float(r["x1"]) for r in sim[:n]])
+        if rig_m != sim_m:
+            raise h.Failure("metrics differ: rig %r, ehs-sim %r" % (rig_m, sim_m))
+        h.log("%d samples bit-exact; M = %.17g mm, mu = %.17g mm in both" % (n, rig_m[0], rig_m[1]))
+
+
+def sources_after(plant, k):
+    """Counts of command sources in the plant's record from sample k on."""
+    out = {SOURCE_REQUEST: 0, SOURCE_SAFE: 0}
+    for r in plant:
+        if int(r["k"]) >= k:
+            out[int(r["source"])] = out.get(int(r["source"]), 0) + 1
+    return out
+
+
+def realtime_rig(t, args, name, domain):
+    rig = Rig(t, args, name, REALTIME_RIG, domain)
+    rig.up()
+    # Healthy = inputs delivering: the sample-0 handshake is over and every hop
+    # sees samples (gap of phase 1: real time over UDP never started).
+    rig.wait_healthy(COMPOSE_SERVICES, HEALTHY_TIMEOUT_S)
+    return rig
+
+
+def safe_state_line(rig):
+    lines = [l for l in rig.logs("supervisor").splitlines() if "safe state:" in l]
+    return lines[-1] if lines else None
+
+
+def finish_and_read(rig):
+    rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited", REALTIME_END_TIMEOUT_S)
+    rig.dc("stop", "--timeout", "5", timeout=RUN_TIMEOUT_S)
+    _, plant = read_csv(rig.read_recording("plant.csv"))
+    return plant
+
+
+def test_kill_controller(args):
+    h.require_engine()
+    with h.TestRun("kill") as t:
+        rig = realtime_rig(t, args, "kill", 62)
+        h.run(["docker", "kill", rig.cid("controller")], h.ENGINE_TIMEOUT_S)
+        h.log("[%s] %s: controller killed" % (rig.project, rig.stamp()))
+        rig.wait("supervisor in its safe state", lambda: safe_state_line(rig) is not None,
+                 FAULT_SEEN_TIMEOUT_S)
+        h.log("supervisor: %s" % safe_state_line(rig))
+        if "controller" not in safe_state_line(rig) and "request" not in safe_state_line(rig):
+            raise h.Failure("safe state reason does not name the controller: %s"
+                            % safe_state_line(rig))
+        rig.wait("supervisor unhealthy (no requests)",
+                 lambda: rig.health("supervisor") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
+        if rig.status("plant")[0] != "running" or rig.health("plant") != "healthy":
+            raise h.Failure("plant not running and healthy after the kill: %s %s"
+                            % (rig.status("plant"), rig.health("plant")))
+        plant = finish_and_read(rig)
+        tail = plant[-100:]
+        if any(int(r["source"]) != SOURCE_SAFE or float(r["u"]) != 0.0 for r in tail):
+            raise h.Failure("plant's last 100 commands are not the null safe command")
+        h.log("plant held on the null safe command to the end (%d samples)" % len(plant))
+
+
+def test_disconnect(args):
+    h.require_engine()
+    with h.TestRun("disconnect") as t:
+        rig = realtime_rig(t, args, "disconnect", 63)
+        net = "%s_rig" % rig.project
+        ctl = rig.cid("controller")
+        h.run(["docker", "network", "disconnect", net, ctl], h.ENGINE_TIMEOUT_S)
+        h.log("[%s] %s: controller disconnected" % (rig.project, rig.stamp()))
+        rig.wait("supervisor in its safe state", lambda: safe_state_line(rig) is not None,
+                 FAULT_SEEN_TIMEOUT_S)
+        h.log("supervisor: %s" % safe_state_line(rig))
+        rig.wait("controller unhealthy (cut off)",
+                 lambda: rig.health("controller") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
+        h.run(["docker", "network", "connect", net, ctl], h.ENGINE_TIMEOUT_S)
+        h.log("[%s] %s: controller reconnected" % (rig.project, rig.stamp()))
+        rig.wait_healthy(("controller", "supervisor"), RECOVER_TIMEOUT_S)
+        plant = finish_and_read(rig)
+        sup = rig.logs("supervisor")
+        h.log("supervisor at stop: %s" % [l for l in sup.splitlines() if "valve_request" in l][-1:])
+        misses = re.findall(r"ehs/valve_request @ ehs-supervisor: .*?watchdog misses (\d+)", sup)
+        if not misses or int(misses[-1]) == 0:
+            raise h.Failure("supervisor counted no request misses:\n%s" % sup[-2000:])
+        last = sources_after(plant, int(plant[-1]["k"]) - 1000)
+        h.log("plant's last 1000 commands by source: %s" % last)
+        if last.get(SOURCE_REQUEST, 0) == 0:
+            raise h.Failure("tracking did not resume after the reconnect")
+
+
+def test_restart(args):
+    h.require_engine()
+    with h.TestRun("restart") as t:
+        rig = realtime_rig(t, args, "restart", 64)
+        pid = rig.inspect("controller", "{{.State.Pid}}")
+        os.kill(int(pid), 9)  # a crash, not a docker stop: the restart policy applies
+        h.log("[%s] %s: controller (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
+        rig.wait("controller restarted by its policy",
+                 lambda: rig.status("controller")[2] >= 1, RECOVER_TIMEOUT_S)
+        rig.wait_healthy(("controller", "supervisor"), RECOVER_TIMEOUT_S)
+        plant = finish_and_read(rig)
+        last = sources_after(plant, int(plant[-1]["k"]) - 1000)
+        h.log("supervisor: %s; plant's last 1000 commands by source: %s"
+              % (safe_state_line(rig), last))
+        if last.get(SOURCE_REQUEST, 0) == 0:
+            raise h.Failure("the rig did not recover: no request reached the plant at the end")
+
+
+TESTS = {"image": test_image, "compose-config": test_compose_config, "nominal": test_nominal,
+         "kill-controller": test_kill_controller, "disconnect": test_disconnect,
+         "restart": test_restart}
 
 if __name__ == "__main__":
     sys.exit(h.main(TESTS, sys.argv[1:]))
