@@ -46,12 +46,15 @@ x-ehs-service: &ehs-service
   stop_grace_period: 5s
   volumes:
     - ${EHS_SITE_RIG:-../configs/rig/lockstep_discovery_server.pbtxt}:/etc/ehs/rig.pbtxt:ro
+  tmpfs: ["/run/ehs:size=64k,uid=10001,gid=10001,mode=0755"]
+  # Healthy = every input delivering (the rig services keep --health-file
+  # fresh, see compose.yml); the discovery server overrides this below.
   healthcheck:
-    test: ["CMD-SHELL", "read -r _ _ s _ </proc/1/stat && [ \"$$s\" != T ] && [ \"$$s\" != t ] && [ \"$$s\" != Z ]"]
+    test: ["CMD-SHELL", "f=/run/ehs/healthy; [ -f $$f ] && [ $$(( $$(date +%s) - $$(stat -c %Y $$f) )) -le 3 ]"]
     interval: 2s
     timeout: 1s
     retries: 2
-    start_period: 2s
+    start_period: 35s
 
 services:
   # Server id 0: its GUID prefix is the one the services expect
@@ -62,6 +65,13 @@ services:
       - fast-discovery-server
       - --server-id=0
       - --port=${EHS_DISCOVERY_PORT:-11811}
+    # No inputs: healthy while its process runs and is not stopped or a zombie.
+    healthcheck:
+      test: ["CMD-SHELL", "read -r _ _ s _ </proc/1/stat && [ \"$$s\" != T ] && [ \"$$s\" != t ] && [ \"$$s\" != Z ]"]
+      interval: 2s
+      timeout: 1s
+      retries: 2
+      start_period: 2s
 
   supervisor:
     <<: *ehs-service
@@ -71,6 +81,7 @@ services:
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
     depends_on:
       discovery: {condition: service_healthy}
 
@@ -82,6 +93,7 @@ services:
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
       - --controller=${EHS_CONTROLLER:-narc}
       - --trace-out=/var/lib/ehs/recordings/controller.csv
     volumes:
@@ -98,6 +110,7 @@ services:
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
     depends_on:
       discovery: {condition: service_healthy}
 
@@ -109,15 +122,17 @@ services:
       - --domain=${EHS_DOMAIN_ID:-0}
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
+      - --health-file=/run/ehs/healthy
       - --trace-out=/var/lib/ehs/recordings/plant.csv
     volumes:
       - ${EHS_SITE_RIG:-../configs/rig/lockstep_discovery_server.pbtxt}:/etc/ehs/rig.pbtxt:ro
       - recordings:/var/lib/ehs/recordings
     depends_on:
       discovery: {condition: service_healthy}
-      supervisor: {condition: service_healthy}
-      controller: {condition: service_healthy}
-      filter: {condition: service_healthy}
+      # started, not healthy: their health needs the plant's samples
+      supervisor: {condition: service_started}
+      controller: {condition: service_started}
+      filter: {condition: service_started}
 
 volumes:
   recordings:
