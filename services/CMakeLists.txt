@@ -49,7 +49,7 @@ add_library(ehs_rig_nodes STATIC
   nodes/controller_node.cpp
   nodes/supervisor_node.cpp)
 target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_controller
-  PRIVATE ehs_warnings)
+  ehs_supervisor PRIVATE ehs_warnings)
 
 # --- DDS: participant and typed endpoints, the shared service shell, run records.
 add_library(ehs_rig_dds STATIC
@@ -86,3 +86,7 @@ add_executable(ehs-recorder main/ehs_recorder_main.cpp)
 target_link_libraries(ehs-recorder PRIVATE ehs_rig_recorder ehs_rig_dds ehs_warnings)
 target_compile_definitions(ehs-recorder PRIVATE EHS_VERSION="${PROJECT_VERSION}")
 install(TARGETS ehs-recorder RUNTIME DESTINATION bin)
+# ehs-rig records through ehs-recorder and draws the table1 figures.
+target_sources(ehs_rig_launcher PRIVATE launcher/table1_figures.cpp)
+target_link_libraries(ehs_rig_launcher PUBLIC ehs_report_core)
+add_dependencies(ehs-rig ehs-recorder)

@@ -1,6 +1,8 @@
-// ehs-supervisor: the last writer before the valve. ehs/valve_request and
-// ehs/sensor_sample in; ehs/valve_command and ehs/supervisor_status out.
-// Saturation and the safe state on lost requests (services/nodes/supervisor_node.h).
+// ehs-supervisor: the last writer before the valve. ehs/valve_request,
+// ehs/sensor_sample and ehs/mode_command in; ehs/valve_command,
+// ehs/supervisor_status and ehs/mode_ack out. The supervisor/ library behind
+// the topics (services/nodes/supervisor_node.h); operated with ehsctl
+// (docs/ehsctl.md) unless the rig config says supervisor_auto_run.
 //
 //   ehs-supervisor --scenario FILE [--rig FILE] [--domain N]
 
@@ -19,13 +21,19 @@ namespace {
 constexpr const char* kName = topics::kServiceSupervisor;
 // The lockstep stall watchdog and the status run at this rate (timeouts are config).
 constexpr std::chrono::milliseconds kPoll{1};
+// The status also goes out on every change; this keeps ehsctl watch's counters fresh.
+constexpr std::int64_t kStatusPeriodNs = 100'000'000;
 
 int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
   ServiceReporter report(dds, kName);
   auto commands = dds.publisher<msg::ValveCommand>(topics::kValveCommand, TopicKind::kLoop);
   auto status = dds.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus, TopicKind::kState);
-  SupervisorNode node(c.scenario, c.settings, *commands, *status);
+  auto acks = dds.publisher<msg::ModeAck>(topics::kModeAck, TopicKind::kState);
+  SupervisorNode node(c.scenario, c.settings, *commands, *status,
+                      c.rig.supervisor_auto_run() ? SupervisorStart::kAutoRun
+                                                  : SupervisorStart::kOperated,
+                      acks.get());
   ReaderEvents req_ev;
   req_ev.on_liveliness = [&node](bool a, std::int64_t now) { node.on_request_liveliness(a, now); };
   req_ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
@@ -37,6 +45,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   auto requests = dds.subscribe<msg::ValveRequest>(
       topics::kValveRequest, TopicKind::kLoopRequest,
       [&node](const msg::ValveRequest& m, std::int64_t now) { node.on_request(m, now); }, req_ev);
+  auto mode_commands = dds.subscribe<msg::ModeCommand>(
+      topics::kModeCommand, TopicKind::kCommand,
+      [&node](const msg::ModeCommand& m, std::int64_t now) { node.on_command(m, now); });
   node.publish_status(wall_clock_ns());
   report.state(msg::LIFECYCLE_ACTIVE, "");
 
@@ -44,7 +55,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   const std::int64_t stats_ns = to_ns(c.rig.timing().stats_period_s());
   std::int64_t next_stats = t_activate + stats_ns;
   bool timed_out = false;
-  bool reported_safe = false;
+  std::int64_t next_status = t_activate + kStatusPeriodNs;
+  bool was_safe = false;
+  supervisor::Mode logged_mode = supervisor::Mode::kInit;
   run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
     dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
     if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
@@ -52,9 +65,17 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
       return false;
     }
     node.poll(now);
-    if (node.safe_state() && !reported_safe) {
-      reported_safe = true;
-      log_line(kName, "safe state: " + node.fault_reason());
+    const bool safe = node.safe_state();
+    const supervisor::Mode mode = node.mode();
+    if (safe && (!was_safe || mode != logged_mode)) {
+      log_line(kName, "safe state: " + node.fault_reason() + " [" +
+                          std::string(supervisor::to_string(mode)) + "]");
+    }
+    was_safe = safe;
+    logged_mode = mode;
+    if (now >= next_status) {
+      node.publish_status(now);
+      next_status = now + kStatusPeriodNs;
     }
     if (now >= next_stats) {
       node.publish_status(now);
@@ -66,6 +87,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   });
   // deactivate: valve to its safe state before leaving.
   node.enter_safe_state("supervisor stopped", wall_clock_ns());
+  mode_commands.reset();
   requests.reset();
   sensors.reset();
   const std::int64_t now = wall_clock_ns();

@@ -1,21 +1,31 @@
 #pragma once
-// Loop logic of ehs-supervisor for the distributed rig: the last writer
-// before the valve. msg::ValveRequest (and msg::SensorSample, to know which
-// sample is pending) in, msg::ValveCommand and msg::SupervisorStatus out.
-// No DDS; time is an argument.
+// Loop logic of ehs-supervisor: the last writer before the valve. Runs the
+// supervisor/ library (ehs::supervisor::Supervisor: mode machine, limiters,
+// safe state, miss policy) behind the topics. msg::ValveRequest,
+// msg::SensorSample and msg::ModeCommand in; msg::ValveCommand,
+// msg::SupervisorStatus and msg::ModeAck out. No DDS; time is an argument.
 //
-// This issue's scope: current saturation and the safe state (valve to null,
-// latched) when requests are lost. The full mode machine and limiters are
-// supervisor/ (issue 4). Safe state is entered when
-//   - the request writer loses its DDS liveliness (controller dead or stopped),
-//   - real time: more than max_missed_requests consecutive sensor samples
-//     arrive without a usable request (staleness: the reference signal),
-//   - lockstep: a sensor sample waits lockstep_stall_timeout_s for its request.
-// In the safe state every sensor sample is answered with a null command, so
-// a lockstep rig keeps stepping with the valve closed. Before the first
-// request nothing is answered: the plant waits (start-up, late joiners).
+// One Supervisor step per plant sample, never two (docs/supervisor.md,
+// "In the rig"):
+//   - the request for the newest sensor sample k steps it with measurement k
+//     and request {u, seq=k, t_k}: exactly what ehs-sim does each sample;
+//   - lockstep: a request ahead of its sensor sample waits for it; a re-sent
+//     sample or request that was already stepped is answered from the cache;
+//   - real time: a sample that got no usable request is stepped without one
+//     (a miss) when the next sample arrives, and a safe or idle answer is sent
+//     for that next sample (a held request needs no message: the plant holds);
+//   - the controller is lost (DDS liveliness, or lockstep: a sample waited
+//     lockstep_stall_timeout_s): the pending sample is stepped at once with
+//     controller_alive = false and from then on every sensor sample is
+//     stepped on arrival, so a lockstep rig keeps moving with the valve safe.
+// Auto-run (RigConfig.supervisor_auto_run): force_running(law of the first
+// request) before its step, as ehs-sim. Otherwise INIT -> STANDBY and the
+// operator's commands; the first request's law is recorded as the active one.
+// Mode commands are queued and each is handled by the next step (or by
+// poll() when no sample has been stepped for kIdleCommandWait).
 
 #include <cstdint>
+#include <deque>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -25,55 +35,97 @@
 #include "services/nodes/loop_settings.h"
 #include "services/pubsub/publisher.h"
 #include "services/timing/topic_monitor.h"
+#include "supervisor/supervisor.h"
 
 namespace ehs::services {
 
+enum class SupervisorStart { kAutoRun, kOperated };
+
 class SupervisorNode {
  public:
+  // Throws config::ConfigError for a bad SupervisorConfig in the scenario.
   SupervisorNode(const config::Scenario& scenario, const LoopSettings& settings,
-                 Publisher<msg::ValveCommand>& commands, Publisher<msg::SupervisorStatus>& status);
+                 Publisher<msg::ValveCommand>& commands, Publisher<msg::SupervisorStatus>& status,
+                 SupervisorStart start = SupervisorStart::kAutoRun,
+                 Publisher<msg::ModeAck>* acks = nullptr);
 
   void on_request(const msg::ValveRequest& m, std::int64_t now_ns);
   void on_sensor(const msg::SensorSample& m, std::int64_t now_ns);
+  void on_command(const msg::ModeCommand& m, std::int64_t now_ns);
   void on_request_liveliness(bool alive, std::int64_t now_ns);
   void on_request_deadline(std::uint64_t total, std::int64_t now_ns);
-  // Wall-clock watchdog (lockstep stall); call every period or so.
+  // Wall-clock watchdog (lockstep stall) and idle command handling; call every
+  // period or so.
   void poll(std::int64_t now_ns);
-  // Deactivate: safe state with the given reason, answered on the newest sample.
+  // Deactivate: the valve to null with the given reason, answered on the newest sample.
   void enter_safe_state(const std::string& reason, std::int64_t now_ns);
   void publish_status(std::int64_t now_ns);
 
+  // The valve is held at its safe state (HOLD, FAULT, ESTOP, RUNNING past the
+  // tolerated misses, or stopped).
   bool safe_state() const;
+  // The latched fault (with the service's verdict on the controller), or why
+  // the valve is safe while RUNNING; empty otherwise.
   std::string fault_reason() const;
+  supervisor::Mode mode() const;
   bool received_any() const;
   msg::TimingStats request_stats(std::int64_t now_ns, bool final_report) const;
   msg::TimingStats sensor_stats(std::int64_t now_ns, bool final_report) const;
 
  private:
-  enum class State { kWaiting, kForwarding, kSafe };
+  struct QueuedCommand {
+    supervisor::ModeCommand command;
+    std::string client;
+    bool reset_estimates = false;
+  };
 
-  void go_safe(const std::string& reason, std::int64_t now_ns);
-  void answer_safe(std::int64_t now_ns);
+  // One Supervisor step for sensor sample `sample` (its time is the step's t).
+  const supervisor::SupervisorOutput& step(const msg::SensorSample& sample,
+                                           const std::optional<msg::ValveRequest>& request,
+                                           std::int64_t now_ns);
+  void step_and_answer(const msg::SensorSample& sample,
+                       const std::optional<msg::ValveRequest>& request,
+                       const msg::SampleStamp& answer, bool publish_held, std::int64_t now_ns);
+  void step_without_request(std::int64_t now_ns);
+  void controller_lost(const std::string& verdict, std::int64_t now_ns);
+  void handle_ack(const supervisor::SupervisorOutput& out, std::int64_t now_ns);
   void publish_command(const msg::ValveCommand& c);
   void publish_status_locked(std::int64_t now_ns);
+  bool safe_locked() const;
+  std::string fault_reason_locked() const;
 
   const LoopSettings settings_;
-  const double limit_ma_;
+  const SupervisorStart start_;
   Publisher<msg::ValveCommand>& commands_;
   Publisher<msg::SupervisorStatus>& status_;
+  Publisher<msg::ModeAck>* acks_;
 
   mutable std::mutex mu_;
-  State state_ = State::kWaiting;
-  std::string reason_;
+  supervisor::Supervisor sup_;
+  bool started_ = false;         // auto-run: forced RUNNING (operated: the first request's law taken)
+  bool stopped_ = false;         // enter_safe_state(): the service is leaving
+  std::string stop_reason_;
+  bool liveliness_alive_ = true;
+  bool stalled_ = false;         // lockstep: the pending sample waited lockstep_stall_timeout_s
+  bool controller_alive_ = true;  // liveliness and not stalled
+  std::string controller_verdict_;  // why the service judged the controller lost
   std::optional<msg::SensorSample> newest_sensor_;
   std::int64_t newest_sensor_arrival_ns_ = 0;
-  std::optional<std::uint64_t> last_request_seq_;
-  std::uint32_t samples_without_request_ = 0;  // new sensor samples since the last usable request
+  std::optional<std::uint64_t> stepped_seq_;        // newest sample stepped
+  std::optional<msg::ValveRequest> waiting_request_;  // lockstep: ahead of its sensor sample
   std::optional<msg::ValveCommand> last_command_;
-  msg::ControlLawId law_ = msg::LAW_NARC;
+  std::int64_t last_step_wall_ns_ = 0;
+  double last_t_ = 0.0;
+  supervisor::CommandSource last_source_ = supervisor::CommandSource::kIdle;
+  std::uint32_t consecutive_misses_ = 0;
+  std::deque<QueuedCommand> queued_;
+  std::optional<QueuedCommand> in_flight_;  // the command of the current step
+  msg::ControlLawId request_law_ = msg::LAW_NARC;
+  std::uint32_t law_switches_ = 0;
+  bool reset_estimates_ = false;
+  std::deque<std::string> fault_history_;
   std::uint64_t forwarded_ = 0;
   std::uint64_t limited_ = 0;
-  std::uint64_t safe_commands_ = 0;
   TopicMonitor requests_;
   TopicMonitor sensors_;
 };
