@@ -13,3 +13,6 @@ add_library(ehs_controller STATIC
 )
 target_include_directories(ehs_controller PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_controller PUBLIC ehs_proto PRIVATE ehs_warnings)
+# sqrt/exp in the laws never need errno (arguments are clamped); without the
+# errno branch they inline. Results are unchanged.
+target_compile_options(ehs_controller PRIVATE -fno-math-errno)

@@ -1,5 +1,6 @@
 // Step halving at the default sub-step (idl/ehs_config.proto): halving h
-// changes the sampled trajectory by less than 1e-9 m and 5 Pa, and the
+// changes the sampled trajectory by less than 5 % of the standard sensor noise
+// (sigma 1 um and 50 kPa, model doc section 4): 5e-8 m and 2.5 kPa, and the
 // differences shrink like h^4 (RK4 keeps its order through the spool zero
 // crossings and load steps). docs/plant-model.md has the full table from
 // plant_step_halving.
@@ -18,8 +19,9 @@ namespace {
 
 constexpr double kT = 1e-3;
 constexpr double kPi = 3.141592653589793;
-constexpr double kPositionBound = 1e-9;  // m
-constexpr double kPressureBound = 5.0;   // Pa
+// 5 % of the standard sensor noise sigma of each channel.
+constexpr double kPositionBound = 0.05 * 1e-6;  // m
+constexpr double kPressureBound = 0.05 * 50e3;  // Pa
 
 struct Difference {
   double x1 = 0.0;

@@ -189,7 +189,9 @@ TEST(HydraulicPlant, TimeLandsOnMultiplesOfThePeriod) {
 
 TEST(HydraulicPlant, APeriodThatIsNotAMultipleOfTheSubstepIsIntegratedExactly) {
   // 1.23 ms = 24 sub-steps of 50 us + 30 us: compare with a much finer run.
-  HydraulicPlant coarse(plant_config(), {});
+  config::PlantParams coarse_cfg = plant_config();
+  coarse_cfg.set_integration_substep_s(50e-6);
+  HydraulicPlant coarse(coarse_cfg, {});
   config::PlantParams fine_cfg = plant_config();
   fine_cfg.set_integration_substep_s(1e-6);
   HydraulicPlant fine(fine_cfg, {});
