@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 
-#include "controller/control_law_factory.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
 
@@ -24,7 +23,7 @@ ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSetti
                                std::string_view law, Publisher<msg::ValveRequest>& out)
     : settings_(settings),
       out_(out),
-      law_(control::make_control_law(law, scenario.controller(), settings.sample_time_s)),
+      law_(scenario.controller(), settings.sample_time_s, law),
       law_id_(checked_law_id(law)),
       reference_(scenario.reference()),
       monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns) {}
@@ -47,7 +46,15 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.
   const control::ReferenceSample r = reference_.at(f.t);
-  const control::ControlOutput u = law_->update(f, r, settings_.sample_time_s);
+  if (pending_law_) {
+    // At this sample boundary, from this sample's state: bumpless.
+    law_.switch_to(law_name(*pending_law_), f, r, last_u_ma_, pending_keep_state_);
+    law_id_ = *pending_law_;
+    pending_law_.reset();
+  }
+  control::ControlOutput u = law_.update(f, r, settings_.sample_time_s);
+  last_u_ma_ = u.u_ma;
+  if (inject_at_s_ && f.t >= *inject_at_s_) u.u_ma = inject_u_ma_;
   last_ = to_msg(u, r, law_id_, answer_stamp(m.stamp(), now_ns));
   out_.publish(*last_);
   if (keep_trace_) trace_.push_back({f.seq, f, r, u});
@@ -61,6 +68,32 @@ void ControllerNode::on_filtered_liveliness(bool alive, std::int64_t /*now_ns*/)
 void ControllerNode::on_filtered_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
   monitor_.on_deadline_missed(total);
+}
+
+void ControllerNode::on_status(const msg::SupervisorStatus& m, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const msg::ControlLawId law = m.active_law();
+  if (!seen_switches_) {
+    seen_switches_ = m.law_switches();
+    if (m.mode() == msg::MODE_INIT || law == law_id_) return;
+  } else {
+    if (m.law_switches() <= *seen_switches_) return;
+    seen_switches_ = m.law_switches();
+  }
+  if (law_name(law) == "unknown") return;
+  pending_law_ = law;
+  pending_keep_state_ = !m.reset_estimates();
+}
+
+void ControllerNode::inject_request_fault(double t_s, double u_ma) {
+  std::lock_guard<std::mutex> lock(mu_);
+  inject_at_s_ = t_s;
+  inject_u_ma_ = u_ma;
+}
+
+std::string ControllerNode::active_law() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return std::string(law_.active());
 }
 
 bool ControllerNode::received_any() const {

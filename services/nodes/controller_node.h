@@ -7,6 +7,13 @@
 // r = reference.at(t_k), out = law.update(f, r, T) for every new sample, in
 // order, as sim/closed_loop.h; a repeat of the newest sample is answered from
 // the cache, an older one is dropped.
+//
+// Law switching: the supervisor acknowledges a `switch` and counts it in
+// SupervisorStatus.law_switches; on a status whose count grew, the next
+// sample switches (control::ControlLawSwitcher::switch_to, bumpless: the
+// incoming law takes over from that sample's state, reference and the last
+// requested current). The first status seen only sets the count, unless it
+// names a law other than ours outside INIT (a controller that joins late).
 
 #include <cstdint>
 #include <memory>
@@ -17,6 +24,7 @@
 #include <vector>
 
 #include "controller/control_law.h"
+#include "controller/control_law_switcher.h"
 #include "controller/filtered_state.h"
 #include "controller/reference_generator.h"
 #include "idl/ehs_config.pb.h"
@@ -44,6 +52,12 @@ class ControllerNode {
   void on_filtered(const msg::FilteredState& m, std::int64_t now_ns);
   void on_filtered_liveliness(bool alive, std::int64_t now_ns);
   void on_filtered_deadline(std::uint64_t total, std::int64_t now_ns);
+  void on_status(const msg::SupervisorStatus& m, std::int64_t now_ns);
+  // Test-only fault injection (ehs-controller --inject-nan-at-s,
+  // --inject-u-ma-at-s): from plant time t_s on, every request carries u_ma
+  // (NaN or a value out of range), so the supervisor's rejection is testable.
+  void inject_request_fault(double t_s, double u_ma);
+  std::string active_law() const;
 
   bool received_any() const;
   void keep_trace(bool on);
@@ -53,8 +67,14 @@ class ControllerNode {
  private:
   const LoopSettings settings_;
   Publisher<msg::ValveRequest>& out_;
-  std::unique_ptr<control::ControlLaw> law_;
+  control::ControlLawSwitcher law_;
   msg::ControlLawId law_id_;
+  std::optional<std::uint32_t> seen_switches_;
+  std::optional<msg::ControlLawId> pending_law_;
+  bool pending_keep_state_ = true;
+  double last_u_ma_ = 0.0;
+  std::optional<double> inject_at_s_;
+  double inject_u_ma_ = 0.0;
   control::ReferenceGenerator reference_;
   mutable std::mutex mu_;
   std::optional<msg::ValveRequest> last_;

@@ -224,7 +224,7 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) 
 void SupervisorNode::on_command(const msg::ModeCommand& m, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   QueuedCommand q;
-  q.client = m.client();
+  q.client = m.client().to_string();
   q.reset_estimates = m.reset_estimates();
   q.command.request_id = m.request_id();
   const auto kind = static_cast<std::uint32_t>(m.command());

@@ -1,0 +1,125 @@
+#include "dashboard_cli/dashboard_client.h"
+
+#include <unistd.h>
+
+#include <random>
+#include <thread>
+
+#include "services/timing/wall_clock.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::dashboard {
+namespace {
+
+namespace topics = services::topics;
+using services::TopicKind;
+
+constexpr std::chrono::milliseconds kWaitStep{5};
+
+}  // namespace
+
+DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string& qos_file,
+                                 bool loop_topics)
+    : client_("ehsctl@" + std::to_string(static_cast<long long>(getpid()))),
+      dds_(std::make_unique<services::DdsParticipant>(rig, qos_file, "ehsctl")) {
+  commands_ = dds_->publisher<msg::ModeCommand>(topics::kModeCommand, TopicKind::kCommand);
+  status_ = dds_->subscribe<msg::SupervisorStatus>(
+      topics::kSupervisorStatus, TopicKind::kState,
+      [this](const msg::SupervisorStatus& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        // The durable history arrives oldest first; keep the newest.
+        if (!snap_.status || m.publish_time_ns() >= snap_.status->publish_time_ns()) snap_.status = m;
+      });
+  acks_ = dds_->subscribe<msg::ModeAck>(
+      topics::kModeAck, TopicKind::kState, [this](const msg::ModeAck& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (awaited_id_ != 0 && m.request_id() == awaited_id_ && m.client().to_string() == client_) ack_ = m;
+      });
+  stats_ = dds_->subscribe<msg::TimingStats>(
+      topics::kTimingStats, TopicKind::kState, [this](const msg::TimingStats& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        snap_.stats[{m.service().to_string(), m.topic().to_string()}] = m;
+      });
+  if (!loop_topics) return;
+  sensor_ = dds_->subscribe<msg::SensorSample>(
+      topics::kSensorSample, TopicKind::kLoop, [this](const msg::SensorSample& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        snap_.sensor = m;
+      });
+  request_ = dds_->subscribe<msg::ValveRequest>(
+      topics::kValveRequest, TopicKind::kLoopRequest,
+      [this](const msg::ValveRequest& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        snap_.request = m;
+      });
+  valve_ = dds_->subscribe<msg::ValveCommand>(
+      topics::kValveCommand, TopicKind::kLoop, [this](const msg::ValveCommand& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(mu_);
+        snap_.command = m;
+      });
+}
+
+DashboardClient::~DashboardClient() {
+  // Readers first: their callbacks use this object.
+  valve_.reset();
+  request_.reset();
+  sensor_.reset();
+  stats_.reset();
+  acks_.reset();
+  status_.reset();
+  commands_.reset();
+}
+
+bool DashboardClient::wait_for_supervisor(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (snap_.status) return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(kWaitStep);
+  }
+}
+
+Snapshot DashboardClient::snapshot() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return snap_;
+}
+
+std::optional<msg::ModeAck> DashboardClient::command(msg::ModeCommandKind kind,
+                                                     msg::ControlLawId law, bool reset_estimates,
+                                                     std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!wait_for_supervisor(timeout)) return std::nullopt;
+  // The command topic is volatile: only a matched reader gets it.
+  while (commands_->matched_readers() == 0) {
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(kWaitStep);
+  }
+  std::random_device rd;
+  const std::uint64_t id = (static_cast<std::uint64_t>(rd()) << 32U) | rd() | 1U;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    awaited_id_ = id;
+    ack_.reset();
+  }
+  msg::ModeCommand m;
+  m.request_id(id);
+  m.client(client_);
+  m.command(kind);
+  m.law(law);
+  m.reset_estimates(reset_estimates);
+  m.publish_time_ns(services::wall_clock_ns());
+  commands_->publish(m);
+  while (true) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (ack_) return ack_;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    std::this_thread::sleep_for(kWaitStep);
+  }
+}
+
+}  // namespace ehs::dashboard

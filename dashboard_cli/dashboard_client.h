@@ -1,0 +1,51 @@
+#pragma once
+// ehsctl's view of the rig over Fast DDS: joins the domain with the rig
+// config's transport and discovery (as the services do), keeps the newest
+// sample of every topic it shows, and sends mode commands and waits for
+// their acknowledgement.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "dashboard_cli/dashboard_view.h"
+#include "idl/ehs_rig.pb.h"
+#include "services/pubsub/dds_participant.h"
+
+namespace ehs::dashboard {
+
+class DashboardClient {
+ public:
+  // loop_topics: also subscribe to the 1 kHz loop topics (watch).
+  DashboardClient(const config::RigConfig& rig, const std::string& qos_file, bool loop_topics);
+  ~DashboardClient();
+
+  // Waits until the supervisor's durable status arrived (it exists) or the timeout.
+  bool wait_for_supervisor(std::chrono::milliseconds timeout);
+  Snapshot snapshot() const;
+
+  // Sends the command once the supervisor reads commands; nullopt when no
+  // supervisor answered within the timeout.
+  std::optional<msg::ModeAck> command(msg::ModeCommandKind kind, msg::ControlLawId law,
+                                      bool reset_estimates, std::chrono::milliseconds timeout);
+
+ private:
+  mutable std::mutex mu_;
+  Snapshot snap_;
+  std::optional<msg::ModeAck> ack_;
+  std::uint64_t awaited_id_ = 0;
+  std::string client_;
+  std::unique_ptr<services::DdsParticipant> dds_;
+  std::unique_ptr<services::Publisher<msg::ModeCommand>> commands_;
+  std::unique_ptr<services::Subscription> status_;
+  std::unique_ptr<services::Subscription> acks_;
+  std::unique_ptr<services::Subscription> stats_;
+  std::unique_ptr<services::Subscription> sensor_;
+  std::unique_ptr<services::Subscription> request_;
+  std::unique_ptr<services::Subscription> valve_;
+};
+
+}  // namespace ehs::dashboard

@@ -1,0 +1,371 @@
+#include "dashboard_cli/dashboard_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace ehs::dashboard {
+namespace {
+
+constexpr const char* kClear = "\x1b[H\x1b[2J";
+constexpr const char* kBold = "\x1b[1m";
+constexpr const char* kRed = "\x1b[1;31m";
+constexpr const char* kGreen = "\x1b[1;32m";
+constexpr const char* kYellow = "\x1b[1;33m";
+constexpr const char* kReset = "\x1b[0m";
+// Sparkline levels, lowest first (plain ASCII, any terminal shows them).
+constexpr const char* kLevels = "_.-~=+*#";
+constexpr int kLevelCount = 8;
+constexpr double kMmPerM = 1e3;
+constexpr double kMpaPerPa = 1e-6;
+
+// Formats are literals at every call; the warning cannot see through the helper.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+#pragma GCC diagnostic pop
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  return fmt("%.9g", v);
+}
+
+std::string u64(unsigned long long v) { return std::to_string(v); }
+
+const char* mode_colour(msg::SupervisorMode m) {
+  switch (m) {
+    case msg::MODE_RUNNING: return kGreen;
+    case msg::MODE_FAULT:
+    case msg::MODE_ESTOP: return kRed;
+    default: return kYellow;
+  }
+}
+
+std::string lines_of_history(const std::string& h, const std::string& indent) {
+  std::string out;
+  std::istringstream in(h);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty()) out += indent + line + "\n";
+  }
+  return out;
+}
+
+std::string history_json(const std::string& h) {
+  std::string out = "[";
+  std::istringstream in(h);
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    out += (first ? "" : ",") + json_string(line);
+    first = false;
+  }
+  return out + "]";
+}
+
+std::string stats_json(const msg::TimingStats& s) {
+  return "{\"service\":" + json_string(s.service().to_string()) + ",\"topic\":" + json_string(s.topic().to_string()) +
+         ",\"received\":" + u64(s.received()) + ",\"on_time\":" + u64(s.on_time()) +
+         ",\"late\":" + u64(s.late()) + ",\"too_late\":" + u64(s.too_late()) +
+         ",\"lost\":" + u64(s.lost()) + ",\"duplicate\":" + u64(s.duplicate()) +
+         ",\"rejected\":" + u64(s.rejected()) + ",\"watchdog_misses\":" + u64(s.watchdog_misses()) +
+         ",\"deadline_misses\":" + u64(s.deadline_misses()) +
+         ",\"liveliness_lost\":" + u64(s.liveliness_lost()) + ",\"overruns\":" + u64(s.overruns()) +
+         ",\"latency_p50_us\":" + num(s.latency_p50_us()) +
+         ",\"latency_p99_us\":" + num(s.latency_p99_us()) +
+         ",\"latency_p999_us\":" + num(s.latency_p999_us()) +
+         ",\"latency_max_us\":" + num(s.latency_max_us()) + "}";
+}
+
+std::string stats_table(const Snapshot& snap) {
+  std::string out = "  service         topic                   on-time     late too-late     lost"
+                    "   p50 us   p99 us  p99.9 us   max us\n";
+  for (const auto& [key, s] : snap.stats) {
+    char b[256];
+    std::snprintf(b, sizeof b, "  %-15s %-20s %10llu %8llu %8llu %8llu %8.0f %8.0f %9.0f %8.0f\n",
+                  s.service().c_str(), s.topic().c_str(),
+                  static_cast<unsigned long long>(s.on_time()),
+                  static_cast<unsigned long long>(s.late()),
+                  static_cast<unsigned long long>(s.too_late()),
+                  static_cast<unsigned long long>(s.lost()), s.latency_p50_us(),
+                  s.latency_p99_us(), s.latency_p999_us(), s.latency_max_us());
+    out += b;
+  }
+  if (snap.stats.empty()) out += "  (no timing statistics yet)\n";
+  return out;
+}
+
+}  // namespace
+
+void ErrorTrend::add(double error_m) {
+  values_.push_back(error_m);
+  while (values_.size() > length_) values_.pop_front();
+}
+
+double ErrorTrend::max_abs() const {
+  double m = 0.0;
+  for (double v : values_) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+std::string ErrorTrend::sparkline() const {
+  const double m = max_abs();
+  std::string out;
+  for (double v : values_) {
+    int level = 0;
+    if (m > 0.0) {
+      level = static_cast<int>(std::fabs(v) / m * (kLevelCount - 1) + 0.5);
+      level = std::clamp(level, 0, kLevelCount - 1);
+    }
+    out += kLevels[level];
+  }
+  return out;
+}
+
+std::string mode_name(msg::SupervisorMode m) {
+  switch (m) {
+    case msg::MODE_INIT: return "INIT";
+    case msg::MODE_STANDBY: return "STANDBY";
+    case msg::MODE_ARMED: return "ARMED";
+    case msg::MODE_RUNNING: return "RUNNING";
+    case msg::MODE_HOLD: return "HOLD";
+    case msg::MODE_FAULT: return "FAULT";
+    case msg::MODE_ESTOP: return "ESTOP";
+  }
+  return "UNKNOWN";
+}
+
+std::string law_text(msg::ControlLawId id) {
+  switch (id) {
+    case msg::LAW_PID: return "pid";
+    case msg::LAW_DRC: return "drc";
+    case msg::LAW_NARC: return "narc";
+  }
+  return "unknown";
+}
+
+std::string command_name(msg::ModeCommandKind k) {
+  switch (k) {
+    case msg::MODE_CMD_ARM: return "arm";
+    case msg::MODE_CMD_START: return "start";
+    case msg::MODE_CMD_HOLD: return "hold";
+    case msg::MODE_CMD_STOP: return "stop";
+    case msg::MODE_CMD_ESTOP: return "estop";
+    case msg::MODE_CMD_RESET: return "reset";
+    case msg::MODE_CMD_SWITCH_LAW: return "switch";
+  }
+  return "unknown";
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char b[8];
+          std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(c));
+          out += b;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string status_text(const msg::SupervisorStatus& s) {
+  std::string out;
+  out += "mode:        " + mode_name(s.mode()) + (s.safe_state() ? " (valve safe)" : "") + "\n";
+  out += "active law:  " + law_text(s.active_law()) + "\n";
+  out += "since:       " + s.mode_reason().to_string() + "\n";
+  if (!s.fault_reason().size() == 0) out += "fault:       " + s.fault_reason().to_string() + "\n";
+  out += "last sample: " + u64(s.last_sample_seq()) + " at t=" + fmt("%.3f", s.last_sample_time_s()) +
+         " s\n";
+  out += "commands:    " + u64(s.commands_forwarded()) + " forwarded, " + u64(s.commands_limited()) +
+         " limited, " + u64(s.safe_commands()) + " safe\n";
+  out += "requests:    " + u64(s.missed_requests()) + " missed, " + u64(s.held_commands()) +
+         " held, rejected " + u64(s.rejected_non_finite()) + " non-finite / " +
+         u64(s.rejected_out_of_range()) + " out of range / " + u64(s.rejected_other()) + " other\n";
+  out += "limits:      stroke " + u64(s.stroke_limited()) + ", pressure " + u64(s.pressure_limited()) +
+         " samples\n";
+  out += "operator:    " + u64(s.commands_accepted()) + " accepted, " + u64(s.commands_rejected()) +
+         " rejected; law switches " + std::to_string(s.law_switches()) + "\n";
+  return out;
+}
+
+std::string status_json(const msg::SupervisorStatus& s) {
+  return "{\"mode\":" + json_string(mode_name(s.mode())) +
+         ",\"active_law\":" + json_string(law_text(s.active_law())) +
+         ",\"safe_state\":" + (s.safe_state() ? "true" : "false") +
+         ",\"mode_reason\":" + json_string(s.mode_reason().to_string()) +
+         ",\"fault_reason\":" + json_string(s.fault_reason().to_string()) +
+         ",\"last_sample_seq\":" + u64(s.last_sample_seq()) +
+         ",\"last_sample_time_s\":" + num(s.last_sample_time_s()) +
+         ",\"commands_forwarded\":" + u64(s.commands_forwarded()) +
+         ",\"commands_limited\":" + u64(s.commands_limited()) +
+         ",\"safe_commands\":" + u64(s.safe_commands()) +
+         ",\"law_switches\":" + std::to_string(s.law_switches()) +
+         ",\"consecutive_misses\":" + std::to_string(s.consecutive_misses()) +
+         ",\"missed_requests\":" + u64(s.missed_requests()) +
+         ",\"held_commands\":" + u64(s.held_commands()) +
+         ",\"rejected_non_finite\":" + u64(s.rejected_non_finite()) +
+         ",\"rejected_out_of_range\":" + u64(s.rejected_out_of_range()) +
+         ",\"rejected_other\":" + u64(s.rejected_other()) +
+         ",\"stroke_limited\":" + u64(s.stroke_limited()) +
+         ",\"pressure_limited\":" + u64(s.pressure_limited()) +
+         ",\"commands_accepted\":" + u64(s.commands_accepted()) +
+         ",\"commands_rejected\":" + u64(s.commands_rejected()) +
+         ",\"faults_latched\":" + u64(s.faults_latched()) + "}";
+}
+
+std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi) {
+  std::string out = ansi ? kClear : "----\n";
+  const auto b = [&](const std::string& s) { return ansi ? kBold + s + kReset : s; };
+  if (snap.status) {
+    const msg::SupervisorStatus& s = *snap.status;
+    const std::string mode = mode_name(s.mode());
+    out += "EHS rig   mode " + (ansi ? mode_colour(s.mode()) + mode + kReset : mode) +
+           (s.safe_state() ? "  (valve safe)" : "") + "   law " + b(law_text(s.active_law())) +
+           "   sample " + u64(s.last_sample_seq()) + "  t=" + fmt("%.3f", s.last_sample_time_s()) +
+           " s\n";
+    out += "  " + s.mode_reason().to_string() + "\n";
+    out += "fault:    " + (s.fault_reason().size() == 0 ? std::string("none") : s.fault_reason().to_string()) + "\n";
+  } else {
+    out += "EHS rig   no supervisor status yet\n";
+  }
+  if (snap.request) {
+    const msg::ValveRequest& r = *snap.request;
+    out += "xd " + fmt("%+9.3f", r.xd() * kMmPerM) + " mm";
+    if (snap.sensor) out += "   x1 " + fmt("%+9.3f", snap.sensor->x1() * kMmPerM) + " mm";
+    out += "   error " + fmt("%+8.4f", r.z1() * kMmPerM) + " mm   u_req " +
+           fmt("%+7.3f", r.u_ma()) + " mA\n";
+    out += "estimates: dhat " + fmt("%+.4g", r.dhat()) + "  theta [";
+    for (int i = 0; i < 9; ++i) out += (i ? " " : "") + fmt("%.4g", r.theta()[static_cast<std::size_t>(i)]);
+    out += "]\n";
+  } else if (snap.sensor) {
+    out += "x1 " + fmt("%+9.3f", snap.sensor->x1() * kMmPerM) + " mm   (no valve requests)\n";
+  }
+  if (snap.command) {
+    out += "u " + fmt("%+7.3f", snap.command->u_ma()) + " mA" +
+           (snap.command->limited() ? " (limited)" : "") +
+           (snap.command->source() == static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE)
+                ? "  [safe state]"
+                : "") +
+           "\n";
+  }
+  if (snap.sensor) {
+    out += "p1 " + fmt("%.3f", snap.sensor->p1() * kMpaPerPa) + " MPa   p2 " +
+           fmt("%.3f", snap.sensor->p2() * kMpaPerPa) + " MPa\n";
+  }
+  out += "error trend (max |e| " + fmt("%.4f", trend.max_abs() * kMmPerM) + " mm): " +
+         trend.sparkline() + "\n";
+  out += stats_table(snap);
+  return out;
+}
+
+std::string watch_json(const Snapshot& snap) {
+  std::string out = "{\"status\":" + (snap.status ? status_json(*snap.status) : "null");
+  if (snap.request) {
+    const msg::ValveRequest& r = *snap.request;
+    out += ",\"xd\":" + num(r.xd()) + ",\"error\":" + num(r.z1()) + ",\"u_request_ma\":" +
+           num(r.u_ma()) + ",\"dhat\":" + num(r.dhat()) + ",\"theta\":[";
+    for (int i = 0; i < 9; ++i) out += (i ? "," : "") + num(r.theta()[static_cast<std::size_t>(i)]);
+    out += "]";
+  }
+  if (snap.sensor) {
+    out += ",\"x1\":" + num(snap.sensor->x1()) + ",\"p1\":" + num(snap.sensor->p1()) +
+           ",\"p2\":" + num(snap.sensor->p2());
+  }
+  if (snap.command) out += ",\"u_ma\":" + num(snap.command->u_ma());
+  out += ",\"timing\":[";
+  bool first = true;
+  for (const auto& [key, s] : snap.stats) {
+    out += (first ? "" : ",") + stats_json(s);
+    first = false;
+  }
+  return out + "]}";
+}
+
+std::string faults_text(const msg::SupervisorStatus& s) {
+  std::string out = "faults latched since start: " + u64(s.faults_latched()) + "\n";
+  const std::string h = lines_of_history(s.fault_history().to_string(), "  ");
+  out += h.empty() ? "  (none)\n" : h;
+  out += "current: " + (s.fault_reason().size() == 0 ? std::string("none") : s.fault_reason().to_string()) + " [" +
+         mode_name(s.mode()) + "]\n";
+  return out;
+}
+
+std::string faults_json(const msg::SupervisorStatus& s) {
+  return "{\"faults_latched\":" + u64(s.faults_latched()) +
+         ",\"history\":" + history_json(s.fault_history().to_string()) +
+         ",\"current\":" + json_string(s.fault_reason().to_string()) +
+         ",\"mode\":" + json_string(mode_name(s.mode())) + "}";
+}
+
+std::string misses_text(const Snapshot& snap) {
+  std::string out;
+  if (snap.status) {
+    const msg::SupervisorStatus& s = *snap.status;
+    out += "supervisor: " + u64(s.missed_requests()) + " missed valve requests (" +
+           std::to_string(s.consecutive_misses()) + " in a row now), " + u64(s.held_commands()) +
+           " held, " + u64(s.safe_commands()) + " safe commands\n";
+  }
+  out += "  service         topic                  watchdog deadline liveliness     lost overruns\n";
+  for (const auto& [key, s] : snap.stats) {
+    char b[256];
+    std::snprintf(b, sizeof b, "  %-15s %-20s %9llu %8llu %10llu %8llu %8llu\n",
+                  s.service().c_str(), s.topic().c_str(),
+                  static_cast<unsigned long long>(s.watchdog_misses()),
+                  static_cast<unsigned long long>(s.deadline_misses()),
+                  static_cast<unsigned long long>(s.liveliness_lost()),
+                  static_cast<unsigned long long>(s.lost()),
+                  static_cast<unsigned long long>(s.overruns()));
+    out += b;
+  }
+  if (snap.stats.empty()) out += "  (no timing statistics yet)\n";
+  return out;
+}
+
+std::string misses_json(const Snapshot& snap) {
+  std::string out = "{";
+  if (snap.status) {
+    const msg::SupervisorStatus& s = *snap.status;
+    out += "\"missed_requests\":" + u64(s.missed_requests()) +
+           ",\"consecutive_misses\":" + std::to_string(s.consecutive_misses()) +
+           ",\"held_commands\":" + u64(s.held_commands()) +
+           ",\"safe_commands\":" + u64(s.safe_commands()) + ",";
+  }
+  out += "\"timing\":[";
+  bool first = true;
+  for (const auto& [key, s] : snap.stats) {
+    out += (first ? "" : ",") + stats_json(s);
+    first = false;
+  }
+  return out + "]}";
+}
+
+std::string ack_text(const std::string& command, const msg::ModeAck& a) {
+  return std::string(a.accepted() ? "accepted" : "rejected") + ": " + command + ": " +
+         a.reason().to_string() + " (mode now " + mode_name(a.mode_after()) + ")\n";
+}
+
+std::string ack_json(const std::string& command, const msg::ModeAck& a) {
+  return "{\"command\":" + json_string(command) + ",\"request_id\":" + u64(a.request_id()) +
+         ",\"accepted\":" + (a.accepted() ? "true" : "false") +
+         ",\"reason\":" + json_string(a.reason().to_string()) +
+         ",\"mode_after\":" + json_string(mode_name(a.mode_after())) + "}";
+}
+
+}  // namespace ehs::dashboard

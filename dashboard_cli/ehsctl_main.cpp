@@ -1,0 +1,201 @@
+// ehsctl: operate and watch the distributed EHS rig (docs/ehsctl.md).
+//
+//   ehsctl [--domain N] [--rig FILE] [--json] [--timeout S] COMMAND
+//   COMMAND: status | watch [--count N] [--period S] | arm | start | hold | stop
+//            | estop | reset | switch pid|drc|narc [--reset-estimates] | faults | misses
+//
+// Exit codes: 0 done / accepted, 3 rejected (the reason is printed),
+// 4 no supervisor answered within --timeout, 2 usage or configuration error,
+// 1 anything else (the middleware refused).
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "config/config_error.h"
+#include "config/config_loader.h"
+#include "dashboard_cli/dashboard_client.h"
+#include "dashboard_cli/dashboard_view.h"
+#include "services/app/rig_config.h"
+#include "services/topics/conversions.h"
+
+namespace ehs::dashboard {
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+constexpr int kExitRejected = 3;
+constexpr int kExitNoSupervisor = 4;
+constexpr std::size_t kTrendLength = 60;
+// watch: after the first status, gather the other topics for this long before the first screen.
+constexpr std::chrono::milliseconds kFirstScreenWait{300};
+
+struct Options {
+  int domain = -1;
+  std::string rig = services::kDefaultRigFile;
+  std::string qos;
+  bool json = false;
+  double timeout_s = 5.0;
+  int count = 0;          // watch: refreshes, 0 = until interrupted
+  double period_s = 0.2;  // watch: refresh period (several times a second)
+  std::string law;
+  bool reset_estimates = false;
+};
+
+void print(const std::string& s) {
+  std::fputs(s.c_str(), stdout);
+  std::fflush(stdout);
+}
+
+void no_supervisor(const Options& o, const config::RigConfig& rig) {
+  std::fprintf(stderr,
+               "ehsctl: no supervisor answered within %.3g s on DDS domain %u "
+               "(is ehs-supervisor running with the same --domain and --rig?)\n",
+               o.timeout_s, rig.domain_id());
+}
+
+std::chrono::milliseconds timeout_of(const Options& o) {
+  return std::chrono::milliseconds(static_cast<long long>(o.timeout_s * 1e3));
+}
+
+int run(const std::string& cmd, const Options& o) {
+  config::RigConfig rig = services::load_rig_config(config::resolve_config_path(o.rig));
+  if (o.domain >= 0) {
+    rig.set_domain_id(static_cast<std::uint32_t>(o.domain));
+    services::validate_rig_config(rig, "--domain");
+  }
+  if (!o.qos.empty()) rig.set_qos_profile_file(o.qos);
+  const std::string qos_file = config::resolve_config_path(rig.qos_profile_file());
+  if (access(qos_file.c_str(), R_OK) != 0) {
+    throw config::ConfigError(qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
+  }
+  DashboardClient client(rig, qos_file, cmd == "watch");
+  const auto timeout = timeout_of(o);
+
+  struct CommandKind {
+    const char* name;
+    msg::ModeCommandKind kind;
+  };
+  static constexpr CommandKind kCommands[] = {
+      {"arm", msg::MODE_CMD_ARM},     {"start", msg::MODE_CMD_START},
+      {"hold", msg::MODE_CMD_HOLD},   {"stop", msg::MODE_CMD_STOP},
+      {"estop", msg::MODE_CMD_ESTOP}, {"reset", msg::MODE_CMD_RESET},
+      {"switch", msg::MODE_CMD_SWITCH_LAW}};
+  for (const CommandKind& c : kCommands) {
+    if (cmd != c.name) continue;
+    msg::ControlLawId law = msg::LAW_NARC;
+    std::string what = cmd;
+    if (c.kind == msg::MODE_CMD_SWITCH_LAW) {
+      law = *services::law_id(o.law);  // CLI11 checked the name
+      what += " " + o.law + (o.reset_estimates ? " --reset-estimates" : "");
+    }
+    const auto ack = client.command(c.kind, law, o.reset_estimates, timeout);
+    if (!ack) {
+      no_supervisor(o, rig);
+      return kExitNoSupervisor;
+    }
+    print(o.json ? ack_json(what, *ack) + "\n" : ack_text(what, *ack));
+    return ack->accepted() ? kExitOk : kExitRejected;
+  }
+
+  if (!client.wait_for_supervisor(timeout)) {
+    no_supervisor(o, rig);
+    return kExitNoSupervisor;
+  }
+  if (cmd == "status") {
+    const Snapshot s = client.snapshot();
+    print(o.json ? status_json(*s.status) + "\n" : status_text(*s.status));
+    return kExitOk;
+  }
+  if (cmd == "faults") {
+    const Snapshot s = client.snapshot();
+    print(o.json ? faults_json(*s.status) + "\n" : faults_text(*s.status));
+    return kExitOk;
+  }
+  if (cmd == "misses") {
+    std::this_thread::sleep_for(kFirstScreenWait);  // the durable timing stats of every service
+    const Snapshot s = client.snapshot();
+    print(o.json ? misses_json(s) + "\n" : misses_text(s));
+    return kExitOk;
+  }
+  // watch
+  const bool ansi = !o.json && isatty(STDOUT_FILENO) != 0;
+  ErrorTrend trend(kTrendLength);
+  std::this_thread::sleep_for(kFirstScreenWait);
+  const auto period = std::chrono::duration<double>(o.period_s);
+  auto next = std::chrono::steady_clock::now();
+  for (int i = 0; o.count == 0 || i < o.count; ++i) {
+    const Snapshot s = client.snapshot();
+    if (s.request) trend.add(s.request->z1());
+    print(o.json ? watch_json(s) + "\n" : watch_text(s, trend, ansi));
+    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    std::this_thread::sleep_until(next);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace ehs::dashboard
+
+int main(int argc, char** argv) {
+  using ehs::dashboard::Options;
+  Options o;
+  CLI::App app{"ehsctl: operate and watch the distributed EHS rig (docs/ehsctl.md)"};
+  app.require_subcommand(1);
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)");
+  app.add_option("--rig", o.rig, "Rig config file: transport and discovery, as the services")
+      ->capture_default_str();
+  app.add_option("--qos", o.qos, "Fast DDS XML profile file (overrides the rig config)");
+  app.add_flag("--json", o.json, "Print JSON (one object per line) for scripts");
+  app.add_option("--timeout", o.timeout_s, "Seconds to wait for the supervisor")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.fallthrough();
+  app.add_subcommand("status", "Mode, active law, fault and counters");
+  CLI::App* watch = app.add_subcommand("watch", "Live view, several refreshes a second");
+  watch->add_option("--count", o.count, "Stop after this many refreshes (0 = until Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
+  watch->add_option("--period", o.period_s, "Seconds between refreshes")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 60.0));
+  app.add_subcommand("arm", "STANDBY -> ARMED");
+  app.add_subcommand("start", "ARMED or HOLD -> RUNNING (needs fresh controller requests)");
+  app.add_subcommand("hold", "RUNNING -> HOLD (safe state, not latched)");
+  app.add_subcommand("stop", "-> STANDBY (valve null)");
+  app.add_subcommand("estop", "Emergency stop: valve null, latched until reset");
+  app.add_subcommand("reset", "Clear a latched FAULT or ESTOP (then arm and start)");
+  CLI::App* sw = app.add_subcommand("switch", "Switch the control law bumplessly");
+  sw->add_option("law", o.law, "pid, drc or narc")
+      ->required()
+      ->check(CLI::IsMember({"pid", "drc", "narc"}));
+  sw->add_flag("--reset-estimates", o.reset_estimates,
+               "Restart the incoming law from nominal (default: keep its estimates)");
+  app.add_subcommand("faults", "Latched fault history");
+  app.add_subcommand("misses", "Deadline-miss, watchdog and lost-sample counters");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return ehs::dashboard::kExitUsage;
+  }
+  const std::string cmd = app.get_subcommands().front()->get_name();
+  try {
+    return ehs::dashboard::run(cmd, o);
+  } catch (const ehs::config::ConfigError& e) {
+    std::fprintf(stderr, "ehsctl: configuration error: %s\n", e.what());
+    return ehs::dashboard::kExitUsage;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ehsctl: %s\n", e.what());
+    return ehs::dashboard::kExitFailure;
+  }
+}
