@@ -32,6 +32,7 @@ constexpr std::chrono::milliseconds kFinalReportWait{300};
 constexpr double kTimeoutMarginS = 30.0;
 constexpr std::size_t kLogTailLines = 8;
 constexpr const char* kDiscoveryServer = "fast-discovery-server";
+constexpr const char* kRecorder = "ehs-recorder";
 
 void write_text(const std::string& path, const google::protobuf::Message& m) {
   std::string text;
@@ -154,6 +155,30 @@ RigRunResult run_rig(const RigRunRequest& req) {
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   };
+  if (!req.record_file.empty()) {
+    std::vector<std::string> extra = {"--out", req.record_file, "--controller", req.law};
+    if (!req.record_label.empty()) extra.insert(extra.end(), {"--label", req.record_label});
+    // The scenario file has the gains applied; --gains would apply them again.
+    ChildProcess& recorder = start(kRecorder, argv_for(kRecorder, extra));
+    // Its readers must exist before the first sample is published.
+    const auto ready_by = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(req.rig.timing().startup_timeout_s());
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(reports.mu);
+        const auto it = reports.states.find(kRecorder);
+        if (it != reports.states.end() && it->second.state() == msg::LIFECYCLE_ACTIVE) break;
+      }
+      if (recorder.poll() || std::chrono::steady_clock::now() > ready_by) {
+        const std::string why = recorder.poll() ? recorder.describe() : "did not become active";
+        recorder.stop(kStopGrace);
+        throw RigFailure(std::string(kRecorder) + " " + why + " before the run started" +
+                         "\n  last lines of " + kRecorder + ".log:" +
+                         log_tail(req.work_dir + "/" + kRecorder + ".log"));
+      }
+      std::this_thread::sleep_for(kMonitorPoll);
+    }
+  }
   start(topics::kServiceSupervisor, argv_for(topics::kServiceSupervisor, {}));
   start(topics::kServiceController,
         argv_for(topics::kServiceController,
@@ -162,16 +187,22 @@ RigRunResult run_rig(const RigRunRequest& req) {
   ChildProcess& plant =
       start(topics::kServicePlant, argv_for(topics::kServicePlant, {"--trace-out", plant_record}));
 
+  // The recorder after the services (it records their final reports), the
+  // discovery server last.
   auto stop_order = [&children] {
     std::vector<ChildProcess*> order;
     ChildProcess* server = nullptr;
+    ChildProcess* recorder = nullptr;
     for (auto& c : children) {
       if (c->name() == kDiscoveryServer) {
         server = c.get();
+      } else if (c->name() == kRecorder) {
+        recorder = c.get();
       } else {
         order.push_back(c.get());
       }
     }
+    if (recorder) order.push_back(recorder);
     if (server) order.push_back(server);
     return order;
   };
@@ -236,6 +267,9 @@ RigRunResult run_rig(const RigRunRequest& req) {
   std::string unclean;
   for (ChildProcess* c : stop_order()) {
     if (c == &plant) continue;
+    // Reliable final reports reach the recorder within the writers' own
+    // acknowledgement wait; give them that before stopping it.
+    if (c->name() == kRecorder) std::this_thread::sleep_for(kFinalReportWait);
     c->stop(kStopGrace);
     const bool server = c->name() == kDiscoveryServer;
     const bool clean = c->exited_ok() || (server && WIFSIGNALED(c->status()) &&

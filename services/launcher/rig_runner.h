@@ -3,7 +3,8 @@
 // `ehs-rig table1` do. Starts every process (and the discovery server when
 // the rig config asks for it), waits for the scenario to complete, stops
 // everything cleanly, and joins the processes' run records into the same
-// per-sample record and metrics ehs-sim produces. A child that dies, a
+// per-sample record and metrics ehs-sim produces. Optionally ehs-recorder
+// records every topic of the run. A child that dies, a
 // service that reports FAILED, or a run that outlives its time limit is a
 // RigFailure naming the process and the reason.
 
@@ -34,6 +35,11 @@ struct RigRunRequest {
   std::string work_dir;       // created; scenario, rig config, run records, logs
   double timeout_s = 0;       // 0 = startup timeout + 2 x duration + a margin
   bool verbose = true;        // progress lines on stderr
+  // Non-empty: ehs-recorder records the run to this file (docs/recording.md).
+  // It starts first (its readers exist before the first sample) and stops
+  // last (after every final report).
+  std::string record_file;
+  std::string record_label;   // legend name; empty = "<law> <scenario> (rig)"
 };
 
 struct RigRunResult {

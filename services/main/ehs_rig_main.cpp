@@ -1,19 +1,23 @@
 // ehs-rig: the launcher of the distributed rig on this machine.
 //
 //   ehs-rig run SCENARIO [--controller narc] [--gains stable] [--noise] [--rig FILE]
-//               [--domain N] [--qos FILE] [--out trace.csv] [--keep DIR]
+//               [--domain N] [--qos FILE] [--out trace.csv] [--keep DIR] [--record FILE]
 //   ehs-rig table1 [--gains stable] [--rig FILE] [--domain N] [--parallel 2] [--json]
+//                  [--record-dir DIR]
 //
 // `run` starts ehs-supervisor, ehs-controller, ehs-filter and ehs-plant (and
 // fast-discovery-server when the rig config asks for it), runs the scenario,
 // stops everything, prints the metrics and timing statistics; a process that
 // dies is named with the reason and the exit status is non-zero. `table1` runs
 // the paper's Table 1 through the rig (lockstep unless --rig says otherwise)
-// and prints it as `ehs-sim table1` does.
+// and prints it as `ehs-sim table1` does. --record / --record-dir add
+// ehs-recorder to each run (docs/recording.md); --record-dir also draws the
+// figures, as `ehs-sim table1 --record-dir` does.
 
 #include <unistd.h>
 
 #include <atomic>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -26,6 +30,7 @@
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
 #include "services/launcher/rig_runner.h"
+#include "services/launcher/table1_figures.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
 #include "sim/table1.h"
@@ -48,7 +53,7 @@ std::string make_work_dir(const std::string& keep) {
 
 void remove_work_dir(const std::string& dir) {
   for (const char* f : {"scenario.pbtxt", "rig.pbtxt", "plant.csv", "controller.csv",
-                        "ehs-plant.log", "ehs-filter.log", "ehs-controller.log",
+                        "ehs-recorder.log", "ehs-plant.log", "ehs-filter.log", "ehs-controller.log",
                         "ehs-supervisor.log", "fast-discovery-server.log"}) {
     std::remove((dir + "/" + f).c_str());
   }
@@ -72,7 +77,7 @@ int main(int argc, char** argv) {
   CLI::App app{"ehs-rig: run the distributed EHS rig (four processes over Fast DDS) on this machine"};
   app.require_subcommand(1);
   std::string scenario_file, law = "narc", gains = "stable", rig_file = svc::kDefaultRigFile;
-  std::string qos, out_file, keep;
+  std::string qos, out_file, keep, record_file, record_dir;
   int domain = -1;
   bool noise = false, json = false;
   unsigned parallel = 2;
@@ -85,7 +90,11 @@ int main(int argc, char** argv) {
   run->add_flag("--noise", noise, "Switch the standard sensor noise on");
   run->add_option("--out", out_file, "Per-sample trace CSV (the format of ehs-sim run --out)");
   run->add_option("--keep", keep, "Keep the run's files (configs, records, logs) in this directory");
+  run->add_option("--record", record_file,
+                  "Record every topic with ehs-recorder into this file (for ehs-report)");
   auto* table1 = app.add_subcommand("table1", "The paper's Table 1 through the rig");
+  table1->add_option("--record-dir", record_dir,
+                     "Write each case's recording and the figures (PNG) into this directory");
   table1->add_flag("--json", json, "Print JSON instead of the table");
   table1->add_option("--parallel", parallel, "Rigs run at once (each on its own domain)")
       ->capture_default_str();
@@ -141,6 +150,7 @@ int main(int argc, char** argv) {
       req.bin_dir = svc::own_directory();
       req.work_dir = make_work_dir(keep);
       req.timeout_s = timeout_s;
+      req.record_file = record_file;
       svc::RigRunResult r;
       try {
         r = svc::run_rig(req);
@@ -170,6 +180,11 @@ int main(int argc, char** argv) {
     }
     if (table1->parsed()) {
       const auto cases = ehs::sim::table1_cases(gains);
+      std::vector<std::string> files;
+      if (!record_dir.empty()) {
+        std::filesystem::create_directories(record_dir);
+        files = svc::table1_recording_files(cases, record_dir);
+      }
       std::atomic<unsigned> next_domain{0};
       const unsigned base = rig.domain_id();
       const auto entries = ehs::sim::run_table1(
@@ -185,11 +200,15 @@ int main(int argc, char** argv) {
             req.work_dir = make_work_dir("");
             req.timeout_s = timeout_s;
             req.verbose = false;
+            if (!files.empty()) {
+              req.record_file = files[static_cast<std::size_t>(&c - cases.data())];
+            }
             const svc::RigRunResult r = svc::run_rig(req);
             remove_work_dir(req.work_dir);
             return r.metrics;
           },
           parallel);
+      if (!record_dir.empty()) svc::write_table1_figures(cases, files, record_dir);
       if (json) {
         ehs::sim::print_table1_json(std::cout, entries);
       } else {
