@@ -47,8 +47,9 @@ LOCKSTEP_RUN_TIMEOUT_S = 300  # 20000 lockstep samples over UDP (~1 min measured
 HEALTHY_TIMEOUT_S = 60       # rig file startup_timeout_s is 30
 FAULT_SEEN_TIMEOUT_S = 10    # safe state, health change after a fault
 RECOVER_TIMEOUT_S = 40       # restart policy + rejoin + a stats period
-REALTIME_END_TIMEOUT_S = 90  # the 20 s scenario, plus start-up
+REALTIME_END_TIMEOUT_S = 120  # the 20 s scenario, plus start-up
 POLL_S = 0.5
+DISCONNECT_SCENARIO_S = 45   # plant time for fault + recovery + a tail to check
 SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
 SOURCE_SAFE = 1
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
@@ -173,7 +174,7 @@ def test_compose_config(args):
 class Rig:
     """One docker/compose.yml project of a test run, driven with bounded calls."""
 
-    def __init__(self, t, args, name, rig, domain):
+    def __init__(self, t, args, name, rig, domain, duration_s=None):
         self.compose = h.compose_command()
         if self.compose is None:
             raise h.Skip("no docker compose plugin or docker-compose on PATH")
@@ -182,14 +183,42 @@ class Rig:
         self.t, self.image = t, args.image
         self.file = os.path.join(args.source_dir, "docker", "compose.yml")
         self.project = t.name(name)
-        t.add_project(self.compose + ["-f", self.file], self.project)
+        self.files = ["-f", self.file]
+        scenario = "condition1_nominal.pbtxt"
+        if duration_s is not None:
+            scenario = self.longer_scenario(args, duration_s)
+        t.add_project(self.compose + self.files, self.project)
         self.env = dict(os.environ, EHS_IMAGE=args.image, EHS_RIG=rig,
                         EHS_DOMAIN_ID=str(domain), EHS_CONTROLLER="narc", EHS_GAINS="stable",
-                        EHS_SCENARIO="condition1_nominal.pbtxt")
+                        EHS_SCENARIO=scenario)
         self.t0 = time.monotonic()
 
+    def longer_scenario(self, args, duration_s):
+        """The nominal scenario lasting duration_s, mounted into every service
+        by a compose override file (room for a fault and a recovery)."""
+        src = os.path.join(args.source_dir, "configs", "condition1_nominal.pbtxt")
+        with open(src) as f:
+            text = f.read()
+        text, n = re.subn(r"(?m)^duration_s: .*$", "duration_s: %g" % duration_s, text)
+        if n != 1:
+            raise h.Failure("%s: no duration_s line to replace" % src)
+        out = os.path.join(os.path.abspath(args.log_dir), self.project)
+        os.makedirs(out, exist_ok=True)
+        os.chmod(out, 0o755)
+        with open(os.path.join(out, "scenario.pbtxt"), "w") as f:
+            f.write(text)
+        os.chmod(os.path.join(out, "scenario.pbtxt"), 0o644)
+        mount = "%s/scenario.pbtxt:/etc/ehs/scenario.pbtxt:ro" % out
+        override = os.path.join(out, "compose.override.yml")
+        with open(override, "w") as f:
+            f.write("services:\n")
+            for s in COMPOSE_SERVICES:
+                f.write("  %s:\n    volumes: [\"%s\"]\n" % (s, mount))
+        self.files += ["-f", override]
+        return "/etc/ehs/scenario.pbtxt"
+
     def dc(self, *argv, timeout=RUN_TIMEOUT_S, check=True):
-        return h.run(self.compose + ["-f", self.file, "-p", self.project] + list(argv),
+        return h.run(self.compose + self.files + ["-p", self.project] + list(argv),
                      timeout, check=check, env=self.env)
 
     def up(self):
@@ -312,12 +341,16 @@ def sources_after(plant, k):
     return out
 
 
-def realtime_rig(t, args, name, domain):
-    rig = Rig(t, args, name, REALTIME_RIG, domain)
+def realtime_rig(t, args, name, domain, duration_s=None):
+    rig = Rig(t, args, name, REALTIME_RIG, domain, duration_s)
     rig.up()
     # Healthy = inputs delivering: the sample-0 handshake is over and every hop
     # sees samples (gap of phase 1: real time over UDP never started).
     rig.wait_healthy(COMPOSE_SERVICES, HEALTHY_TIMEOUT_S)
+    # A safe state already here would make the fault checks below meaningless.
+    if safe_state_line(rig) is not None:
+        raise h.Failure("supervisor in its safe state before any fault (host too busy for "
+                        "the rig file's timing?): %s" % safe_state_line(rig))
     return rig
 
 
@@ -360,7 +393,7 @@ def test_kill_controller(args):
 def test_disconnect(args):
     h.require_engine()
     with h.TestRun("disconnect") as t:
-        rig = realtime_rig(t, args, "disconnect", 63)
+        rig = realtime_rig(t, args, "disconnect", 63, DISCONNECT_SCENARIO_S)
         net = "%s_rig" % rig.project
         ctl = rig.cid("controller")
         h.run(["docker", "network", "disconnect", net, ctl], h.ENGINE_TIMEOUT_S)
@@ -388,7 +421,7 @@ def test_disconnect(args):
 def test_restart(args):
     h.require_engine()
     with h.TestRun("restart") as t:
-        rig = realtime_rig(t, args, "restart", 64)
+        rig = realtime_rig(t, args, "restart", 64, DISCONNECT_SCENARIO_S)
         pid = rig.inspect("controller", "{{.State.Pid}}")
         os.kill(int(pid), 9)  # a crash, not a docker stop: the restart policy applies
         h.log("[%s] %s: controller (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
