@@ -15,6 +15,11 @@ ehs_add_test(services_loop_test
   LIBS ehs_rig_nodes ehs_sim_core
   LABELS unit)
 
+ehs_add_test(services_supervisor_node_test
+  SOURCES supervisor_node_test.cpp
+  LIBS ehs_rig_nodes
+  LABELS unit)
+
 # Multi-process tests: the real executables over Fast DDS, one domain per test.
 set(EHS_RIG_TEST_DEFS EHS_RIG_BIN_DIR="$<TARGET_FILE_DIR:ehs-rig>" EHS_SIM_BIN="$<TARGET_FILE:ehs-sim>")
 ehs_add_test(services_integration_test
@@ -32,3 +37,24 @@ gtest_discover_tests(services_realtime_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration RUN_SERIAL TRUE)
 target_compile_definitions(services_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_realtime_test ehs-rig ehs-sim)
+
+# ehs-recorder (docs/recording.md). The conversion unit and loop logic without
+# DDS; then the real recorder on the rig. Domains 210-214: the brief asked for
+# 240-254, but Fast DDS (and idl/ehs_rig.proto's domain_id max) stops at 232.
+ehs_add_test(services_recorder_unit_test
+  SOURCES recorder_convert_test.cpp
+  LIBS ehs_rig_recorder
+  LABELS unit)
+ehs_add_test(services_recorder_integration_test
+  SOURCES recorder_integration_test.cpp
+  LIBS ehs_rig_launcher ehs_report_core fastrtps
+  LABELS integration)
+target_compile_definitions(services_recorder_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_recorder_integration_test ehs-rig ehs-recorder ehs-sim)
+# 18 rig runs of 2 s with figures: about a minute or two; in the default suite too.
+ehs_add_test(services_recorder_table1_test
+  SOURCES recorder_table1_test.cpp
+  LIBS ehs_rig_launcher ehs_recording
+  LABELS "integration;slow")
+target_compile_definitions(services_recorder_table1_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_recorder_table1_test ehs-rig ehs-recorder ehs-sim)

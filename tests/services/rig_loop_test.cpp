@@ -338,16 +338,37 @@ TEST(RigLoop, NonFiniteRequestIsRejectedCountedAndTreatedAsMissing) {
                                    });
   SupervisorNode sup(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
                      bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus));
+  // Issue 4: each request steps the supervisor/ library against its sensor
+  // sample; NaN and |u| > 1.5 x limit are rejected (held, counted), above the
+  // limit only saturated.
+  auto sensor = [&](std::uint64_t k) {
+    msg::SensorSample m;
+    m.stamp().seq(k);
+    m.stamp().sample_time_s(static_cast<double>(k) * settings.sample_time_s);
+    m.p1(2e6);
+    m.p2(2e6);
+    sup.on_sensor(m, 0);
+  };
   msg::ValveRequest r;
+  sensor(0);
   r.u_ma(std::numeric_limits<double>::quiet_NaN());
   sup.on_request(r, 0);
+  sensor(1);
   r.stamp().seq(1);
-  r.u_ma(25.0);  // beyond the 10 mA limit
+  r.stamp().sample_time_s(settings.sample_time_s);
+  r.u_ma(25.0);  // beyond 1.5 x the 10 mA limit: a broken sender
+  sup.on_request(r, 0);
+  sensor(2);
+  r.stamp().seq(2);
+  r.stamp().sample_time_s(2 * settings.sample_time_s);
+  r.u_ma(12.0);  // beyond the limit: saturated
   sup.on_request(r, 0);
   bus.pump();
-  ASSERT_EQ(commands.size(), 1u);
-  EXPECT_EQ(commands[0].u_ma(), s.controller().current_limit_ma());
-  EXPECT_TRUE(commands[0].limited());
+  ASSERT_EQ(commands.size(), 3u);
+  EXPECT_EQ(commands[0].u_ma(), 0.0);  // nothing valid to hold yet
+  EXPECT_EQ(commands[1].u_ma(), 0.0);
+  EXPECT_EQ(commands[2].u_ma(), s.controller().current_limit_ma());
+  EXPECT_TRUE(commands[2].limited());
   EXPECT_EQ(sup.request_stats(0, false).rejected(), 1u);
 }
 

@@ -1,0 +1,69 @@
+// ehsctl's text and JSON: what a person and a script read.
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "dashboard_cli/dashboard_view.h"
+
+namespace ehs::dashboard {
+namespace {
+
+msg::SupervisorStatus faulted() {
+  msg::SupervisorStatus s;
+  s.mode(msg::MODE_FAULT);
+  s.active_law(msg::LAW_DRC);
+  s.safe_state(true);
+  s.fault_reason("controller lost at t=1.234 s");
+  s.fault_history("t=1.234 s: controller lost at t=1.234 s\n");
+  s.faults_latched(1);
+  s.rejected_non_finite(3);
+  return s;
+}
+
+TEST(DashboardView, StatusSaysModeLawAndFault) {
+  const std::string t = status_text(faulted());
+  EXPECT_NE(t.find("FAULT (valve safe)"), std::string::npos) << t;
+  EXPECT_NE(t.find("drc"), std::string::npos);
+  EXPECT_NE(t.find("controller lost at t=1.234 s"), std::string::npos);
+  EXPECT_NE(t.find("3 non-finite"), std::string::npos);
+}
+
+TEST(DashboardView, JsonEscapesAndCarriesTheFields) {
+  EXPECT_EQ(json_string("a\"b\\c\nd"), "\"a\\\"b\\\\c\\nd\"");
+  const std::string j = status_json(faulted());
+  EXPECT_NE(j.find("\"mode\":\"FAULT\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"rejected_non_finite\":3"), std::string::npos) << j;
+  const std::string f = faults_json(faulted());
+  EXPECT_NE(f.find("\"history\":[\"t=1.234 s: controller lost at t=1.234 s\"]"), std::string::npos)
+      << f;
+}
+
+TEST(DashboardView, WatchHasAnAnsiAndAPlainForm) {
+  Snapshot snap;
+  snap.status = faulted();
+  msg::ValveRequest r;
+  r.xd(0.01);
+  r.z1(-0.002);
+  snap.request = r;
+  msg::TimingStats st;
+  st.service("ehs-plant");
+  st.topic("ehs/valve_command");
+  st.on_time(10);
+  st.late(2);
+  st.latency_p99_us(123);
+  snap.stats[{"ehs-plant", "ehs/valve_command"}] = st;
+  ErrorTrend trend(4);
+  for (double e : {0.0, 0.001, 0.002, -0.004, 0.004}) trend.add(e);
+  EXPECT_EQ(trend.sparkline(), "-=##");  // the oldest fell out; levels of |e| / 4 mm
+  const std::string plain = watch_text(snap, trend, false);
+  EXPECT_EQ(plain.find('\x1b'), std::string::npos) << "no escapes when not a terminal";
+  EXPECT_NE(plain.find("mode FAULT"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("ehs/valve_command"), std::string::npos);
+  EXPECT_NE(plain.find("123"), std::string::npos);
+  const std::string ansi = watch_text(snap, trend, true);
+  EXPECT_EQ(ansi.rfind("\x1b[H\x1b[2J", 0), 0u);
+  EXPECT_NE(watch_json(snap).find("\"late\":2"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ehs::dashboard

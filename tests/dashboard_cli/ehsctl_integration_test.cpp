@@ -1,0 +1,229 @@
+// ehsctl through its real command line against the four real services
+// (operated lockstep rig: supervisor_auto_run false), and the fault tests
+// that need separate processes: a SIGSTOPped controller, NaN requests.
+// Domains 200-239 (one per test).
+#include <signal.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "integration_helpers.h"
+#include "services/app/trace_files.h"
+
+namespace ts = ehs::services::testing_support;
+using ehs::services::ChildProcess;
+
+namespace {
+
+struct Ctl {
+  std::string dir;
+  std::string domain;
+  std::string rig;
+  int n = 0;
+  ts::Output operator()(std::vector<std::string> args, double timeout_s = 30) {
+    std::vector<std::string> argv = {EHSCTL_BIN, "--domain", domain, "--rig", rig};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ts::run(argv, dir + "/ehsctl" + std::to_string(n++) + ".log", timeout_s);
+  }
+};
+
+// The four services started by hand on `domain` with `rig_text`.
+struct Services {
+  Services(const std::string& dir, const std::string& domain, const std::string& rig_text,
+           double duration_s, const char* law, std::vector<std::string> controller_extra = {}) {
+    const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", duration_s);
+    rig = dir + "/rig.pbtxt";
+    ts::write_text(rig, rig_text);
+    const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
+                                             "--rig", rig, "--domain", domain};
+    auto args = [&](const char* svc, std::vector<std::string> extra) {
+      std::vector<std::string> a = {ts::bin(svc)};
+      a.insert(a.end(), common.begin(), common.end());
+      a.insert(a.end(), extra.begin(), extra.end());
+      return a;
+    };
+    controller_extra.insert(controller_extra.begin(), {"--controller", law});
+    sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
+                                         dir + "/sup.log");
+    ctrl = std::make_unique<ChildProcess>("ehs-controller", args("ehs-controller", controller_extra),
+                                          dir + "/ctrl.log");
+    filter = std::make_unique<ChildProcess>("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+    plant = std::make_unique<ChildProcess>(
+        "ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}), dir + "/plant.log");
+  }
+  ~Services() {
+    ::kill(ctrl->pid(), SIGCONT);
+    for (auto* p : {plant.get(), filter.get(), ctrl.get(), sup.get()}) {
+      if (p->running()) p->stop(std::chrono::milliseconds(3000));
+    }
+  }
+  void wait_plant(double timeout_s) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (plant->running() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  std::string rig;
+  std::unique_ptr<ChildProcess> sup, ctrl, filter, plant;
+};
+
+bool has(const ts::Output& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
+
+TEST(Ehsctl, DrivesTheRigThroughItsCommandLine) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "200", "supervisor_auto_run: false\n", 600.0, "pid");
+  Ctl ctl{tmp.path, "200", rig.rig};
+
+  ts::Output o = ctl({"status"});
+  ASSERT_EQ(o.exit_code, 0) << o.text;
+  o = ctl({"start"});
+  EXPECT_EQ(o.exit_code, 3) << o.text;
+  EXPECT_TRUE(has(o, "rejected: start: cannot start")) << o.text;
+  EXPECT_TRUE(has(o, "arm first")) << o.text;
+  o = ctl({"arm"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "accepted: arm")) << o.text;
+  o = ctl({"--json", "start"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "\"accepted\":true")) << o.text;
+  EXPECT_TRUE(has(o, "\"mode_after\":\"RUNNING\"")) << o.text;
+
+  o = ctl({"watch", "--count", "3", "--period", "0.1"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_EQ(o.text.find('\x1b'), std::string::npos) << "plain text when not a terminal";
+  std::size_t screens = 0;
+  for (auto at = o.text.find("----\n"); at != std::string::npos; at = o.text.find("----\n", at + 1)) {
+    ++screens;
+  }
+  EXPECT_EQ(screens, 3u) << o.text;
+  EXPECT_TRUE(has(o, "mode RUNNING")) << o.text;
+  EXPECT_TRUE(has(o, "error trend")) << o.text;
+  EXPECT_TRUE(has(o, "ehs/valve_request")) << o.text;
+
+  o = ctl({"switch", "narc"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  o = ctl({"--json", "status"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "\"active_law\":\"narc\"")) << o.text;
+  EXPECT_TRUE(has(o, "\"law_switches\":1")) << o.text;
+
+  EXPECT_EQ(ctl({"hold"}).exit_code, 0);
+  o = ctl({"status"});
+  EXPECT_TRUE(has(o, "HOLD (valve safe)")) << o.text;
+  EXPECT_EQ(ctl({"start"}).exit_code, 0);
+  EXPECT_EQ(ctl({"stop"}).exit_code, 0);
+  EXPECT_EQ(ctl({"estop"}).exit_code, 0);
+  o = ctl({"start"});
+  EXPECT_EQ(o.exit_code, 3) << o.text;
+  EXPECT_TRUE(has(o, "reset first")) << o.text;
+  o = ctl({"faults"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "emergency stop")) << o.text;
+  EXPECT_TRUE(has(ctl({"--json", "faults"}), "\"faults_latched\":1"));
+  EXPECT_EQ(ctl({"reset"}).exit_code, 0);
+  EXPECT_EQ(ctl({"arm"}).exit_code, 0);
+  EXPECT_EQ(ctl({"start"}).exit_code, 0);
+  o = ctl({"misses"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "missed valve requests")) << o.text;
+  EXPECT_TRUE(has(ctl({"--json", "misses"}), "\"timing\":["));
+  o = ctl({"status"});
+  EXPECT_TRUE(has(o, "mode:        RUNNING")) << o.text;
+  EXPECT_TRUE(rig.plant->running()) << "the scenario must outlast the test";
+}
+
+TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {
+  const ts::ScopedDir tmp;
+  ts::write_text(tmp.path + "/rig.pbtxt", "\n");
+  Ctl ctl{tmp.path, "239", tmp.path + "/rig.pbtxt"};
+  ts::Output o = ctl({"--timeout", "0.5", "status"});
+  EXPECT_EQ(o.exit_code, 4) << o.text;
+  EXPECT_TRUE(has(o, "no supervisor answered within 0.5 s on DDS domain 239")) << o.text;
+  EXPECT_EQ(ctl({"--timeout", "0.5", "arm"}).exit_code, 4);
+  o = ctl({"switch", "lqr"});
+  EXPECT_EQ(o.exit_code, 2) << o.text;
+  EXPECT_FALSE(has(o, "terminate")) << o.text;
+  EXPECT_EQ(ctl({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(ctl({}).exit_code, 2);
+  o = ctl({"--help"});
+  EXPECT_EQ(o.exit_code, 0);
+  EXPECT_TRUE(has(o, "watch")) << o.text;
+  EXPECT_EQ(ctl({"switch", "--help"}).exit_code, 0);
+  o = ts::run({EHSCTL_BIN, "--rig", tmp.path + "/missing.pbtxt", "status"}, tmp.path + "/bad.log");
+  EXPECT_EQ(o.exit_code, 2) << o.text;
+  EXPECT_TRUE(has(o, "configuration error")) << o.text;
+}
+
+// SIGSTOP: the controller is alive as a process but its loop no longer
+// asserts liveliness. Lockstep: the pending sample is answered safe; the
+// fault latches and stays latched after SIGCONT.
+TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatches) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "201", "clock: LOCKSTEP\n", 4.0, "narc");
+  Ctl ctl{tmp.path, "201", rig.rig};
+  ASSERT_EQ(ctl({"status"}).exit_code, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(rig.ctrl->pid(), SIGSTOP);
+  rig.wait_plant(60);
+  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  ::kill(rig.ctrl->pid(), SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ts::Output o = ctl({"status"});
+  EXPECT_TRUE(has(o, "mode:        FAULT")) << o.text;
+  EXPECT_TRUE(has(o, "controller lost")) << o.text;
+  EXPECT_EQ(ctl({"start"}).exit_code, 3);
+  const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
+  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE);
+  std::size_t first_safe = trace.size();
+  std::size_t last_fresh = 0;
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    if (trace[k].source == safe) {
+      first_safe = k;
+      break;
+    }
+    if (trace[k].fresh) last_fresh = k;
+  }
+  ASSERT_LT(first_safe, trace.size()) << "never safe";
+  EXPECT_GT(last_fresh, 0u);
+  EXPECT_LE(first_safe - last_fresh, 5u) << "5 ms of plant time";
+  for (std::size_t k = first_safe; k < trace.size(); ++k) ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
+}
+
+// Test-only fault injection on the controller: NaN requests from t = 0.5 s.
+TEST(SupervisorFaults, NanRequestsAreRejectedCountedAndLatchAFault) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "202", "clock: LOCKSTEP\n", 1.0, "narc", {"--inject-nan-at-s", "0.5"});
+  Ctl ctl{tmp.path, "202", rig.rig};
+  rig.wait_plant(60);
+  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ts::Output o = ctl({"--json", "status"});
+  EXPECT_TRUE(has(o, "\"mode\":\"FAULT\"")) << o.text;
+  EXPECT_TRUE(has(o, "non-finite")) << o.text;
+  EXPECT_FALSE(has(o, "\"rejected_non_finite\":0,")) << o.text;
+  const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
+  for (const auto& row : trace) ASSERT_TRUE(std::isfinite(row.u_applied_ma)) << row.k;
+}
+
+// Out of range: 40 mA (4 x the limit) from t = 0.5 s.
+TEST(SupervisorFaults, OutOfRangeRequestsAreRejectedAndCounted) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "203", "clock: LOCKSTEP\n", 1.0, "narc",
+               {"--inject-u-ma-at-s", "0.5", "40"});
+  Ctl ctl{tmp.path, "203", rig.rig};
+  rig.wait_plant(60);
+  ASSERT_TRUE(rig.plant->exited_ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ts::Output o = ctl({"--json", "status"});
+  EXPECT_TRUE(has(o, "out of range")) << o.text;
+  EXPECT_FALSE(has(o, "\"rejected_out_of_range\":0,")) << o.text;
+  const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
+  for (const auto& row : trace) ASSERT_LE(std::fabs(row.u_applied_ma), 10.0) << row.k;
+}
+
+}  // namespace
