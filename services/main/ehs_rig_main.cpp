@@ -3,7 +3,7 @@
 //   ehs-rig run SCENARIO [--controller narc] [--gains stable] [--noise] [--rig FILE]
 //               [--domain N] [--qos FILE] [--out trace.csv] [--keep DIR] [--record FILE]
 //   ehs-rig table1 [--gains stable] [--rig FILE] [--domain N] [--parallel 2] [--json]
-//                  [--record-dir DIR]
+//                  [--record-dir DIR] [--duration S]
 //
 // `run` starts ehs-supervisor, ehs-controller, ehs-filter and ehs-plant (and
 // fast-discovery-server when the rig config asks for it), runs the scenario,
@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   bool noise = false, json = false;
   unsigned parallel = 2;
   double timeout_s = 0;
+  double case_duration_s = 0;
 
   auto* run = app.add_subcommand("run", "Run one scenario through the rig");
   run->add_option("scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
@@ -95,6 +96,9 @@ int main(int argc, char** argv) {
   auto* table1 = app.add_subcommand("table1", "The paper's Table 1 through the rig");
   table1->add_option("--record-dir", record_dir,
                      "Write each case's recording and the figures (PNG) into this directory");
+  table1->add_option("--duration", case_duration_s,
+                     "Run every case for this many plant seconds instead of its own (quick looks)")
+      ->check(CLI::PositiveNumber);
   table1->add_flag("--json", json, "Print JSON instead of the table");
   table1->add_option("--parallel", parallel, "Rigs run at once (each on its own domain)")
       ->capture_default_str();
@@ -179,7 +183,10 @@ int main(int argc, char** argv) {
       return svc::kExitOk;
     }
     if (table1->parsed()) {
-      const auto cases = ehs::sim::table1_cases(gains);
+      auto cases = ehs::sim::table1_cases(gains);
+      if (case_duration_s > 0) {
+        for (auto& c : cases) c.scenario.set_duration_s(case_duration_s);
+      }
       std::vector<std::string> files;
       if (!record_dir.empty()) {
         std::filesystem::create_directories(record_dir);

@@ -1,0 +1,267 @@
+// ehs-recorder on the real rig (label integration, DDS domains 210-212; see
+// the note in tests/services/CMakeLists.txt): the metrics of a recorded
+// lockstep run equal the run's own and ehs-sim's; a recorder killed with -9
+// leaves a readable file and loses at most its flush policy's bound; a bad
+// configuration is refused before joining the domain.
+
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <atomic>
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <gtest/gtest.h>
+
+#include "integration_helpers.h"
+#include "recording/record_kind.h"
+#include "recording/recording.h"
+#include "recording/report/recording_metrics.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+
+constexpr double kSamplePeriodS = 1e-3;  // the shipped scenarios' sample time
+
+long file_size(const std::string& path) {
+  struct stat st {};
+  return stat(path.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
+}
+
+// Starts ehs-recorder and waits until its readers exist.
+std::unique_ptr<ChildProcess> start_recorder(const std::vector<std::string>& extra,
+                                             const std::string& log) {
+  std::vector<std::string> argv = {ts::bin("ehs-recorder")};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  auto p = std::make_unique<ChildProcess>("ehs-recorder", argv, log);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (ts::read_text(log).find("recording to") == std::string::npos) {
+    if (!p->running() || std::chrono::steady_clock::now() > deadline) {
+      ADD_FAILURE() << "ehs-recorder did not start:\n" << ts::read_text(log);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return p;
+}
+
+std::uint64_t count_kind(const recording::Recording& r, std::string_view kind) {
+  std::uint64_t n = 0;
+  for (const auto& rec : r.records) n += recording::kind_name(rec) == kind;
+  return n;
+}
+
+// Newest sensor seq in the file, and checks the file's sensor samples are in
+// order (repeats of the newest allowed: lockstep re-sends).
+std::uint64_t last_sensor_seq(const recording::Recording& r) {
+  std::uint64_t last = 0;
+  bool any = false;
+  for (const auto& rec : r.records) {
+    if (!rec.has_sensor()) continue;
+    if (any) {
+      EXPECT_GE(rec.sensor().seq(), last) << "sensor samples out of order in " << r.path;
+    }
+    last = rec.sensor().seq();
+    any = true;
+  }
+  EXPECT_TRUE(any) << r.path << " holds no sensor sample";
+  return last;
+}
+
+TEST(RecorderIntegration, MetricsFromTheRecordingEqualTheRunsAndEhsSims) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 2.0);
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
+                                  "--domain", "210", "--record", dir + "/rig.ehsrec"},
+                                 dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
+                                  "narc", "--out", dir + "/sim.csv", "--record",
+                                  dir + "/sim.ehsrec"},
+                                 dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+
+  const recording::Recording rec = recording::read_recording(dir + "/rig.ehsrec");
+  EXPECT_TRUE(rec.warning.empty()) << rec.warning;
+  const recording::Header& h = rec.header;
+  EXPECT_EQ(h.source(), recording::EHS_RIG);
+  EXPECT_EQ(h.clock(), recording::LOCKSTEP);
+  EXPECT_EQ(h.controller(), "narc");
+  EXPECT_EQ(h.scenario().name(), "condition2_sudden_load");
+  EXPECT_EQ(h.scenario().duration_s(), 2.0);
+  EXPECT_FALSE(h.software_version().empty());
+  EXPECT_GT(h.start_time_unix_ns(), 0);
+  EXPECT_EQ(h.parameters().nominal_size(), 9);
+  // Every topic the run publishes is in the file.
+  for (const char* kind : {"sensor", "filtered", "request", "command", "status", "timing",
+                           "service_state"}) {
+    EXPECT_GT(count_kind(rec, kind), 0u) << kind;
+  }
+  EXPECT_EQ(last_sensor_seq(rec), 1999u);
+
+  const recording::report::RecordingMetrics m = recording::report::tracking_metrics(rec);
+  EXPECT_TRUE(m.applied_current);
+  EXPECT_EQ(m.metrics.samples, 2000u);
+  // The rig's own metrics (its exact line, 17 digits) ...
+  EXPECT_EQ(std::stod(ts::field(rig.text, "exact: M=")), m.metrics.max_error_mm) << rig.text;
+  EXPECT_EQ(std::stod(ts::field(rig.text, " mu=")), m.metrics.mean_error_mm);
+  EXPECT_EQ(std::stod(ts::field(rig.text, " phi=")), m.metrics.phase_lag_deg);
+  // ... and ehs-sim's for the same scenario (noise-free: the sensor is the truth).
+  const recording::report::RecordingMetrics s =
+      recording::report::tracking_metrics(recording::read_recording(dir + "/sim.ehsrec"));
+  EXPECT_EQ(m.metrics.max_error_mm, s.metrics.max_error_mm);
+  EXPECT_EQ(m.metrics.mean_error_mm, s.metrics.mean_error_mm);
+  EXPECT_EQ(m.metrics.phase_lag_deg, s.metrics.phase_lag_deg);
+  EXPECT_EQ(m.metrics.max_error_after_settle_mm, s.metrics.max_error_after_settle_mm);
+  EXPECT_EQ(m.metrics.max_abs_u_ma, s.metrics.max_abs_u_ma);
+  EXPECT_EQ(m.metrics.saturated_percent, s.metrics.saturated_percent);
+}
+
+// Two recorders beside one run: one killed mid-run, one killed after the run
+// with its buffer still holding the tail (no wall-clock flush).
+TEST(RecorderIntegration, KilledRecorderLeavesAReadableFileAndLosesAtMostItsFlushBound) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string domain = "211";
+  constexpr double kDurationS = 3.0;
+  constexpr unsigned kMaxRecords = 300;
+  constexpr double kMaxSampleTimeS = 0.05;
+  const std::string scenario =
+      ts::scenario_file(dir, "condition1_nominal.pbtxt", kDurationS);
+  const std::string mid = dir + "/mid.ehsrec";
+  const std::string end = dir + "/end.ehsrec";
+  auto mid_rec = start_recorder({"--out", mid, "--domain", domain}, dir + "/mid.log");
+  auto end_rec = start_recorder({"--out", end, "--domain", domain, "--flush-records",
+                                 std::to_string(kMaxRecords), "--flush-sample-time",
+                                 std::to_string(kMaxSampleTimeS), "--flush-period", "1000"},
+                                dir + "/end.log");
+  ChildProcess rig("ehs-rig", {ts::bin("ehs-rig"), "run", scenario, "--domain", domain},
+                   dir + "/rig.log");
+  // Mid-run: once a few flushes are in the file (a third of the run's ~1.3 MB).
+  constexpr long kKillAtBytes = 400'000;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (file_size(mid) < kKillAtBytes && rig.running() &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(rig.running()) << "the run ended before the kill:\n" << ts::read_text(dir + "/rig.log");
+  mid_rec->signal(SIGKILL);
+  while (rig.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(rig.exited_ok()) << ts::read_text(dir + "/rig.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the final reports arrive
+  end_rec->signal(SIGKILL);
+  while (mid_rec->running() || end_rec->running()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_EQ(WTERMSIG(mid_rec->status()), SIGKILL);
+  EXPECT_EQ(WTERMSIG(end_rec->status()), SIGKILL);
+
+  // Mid-run: every complete record reads back; a partial frame, if the kill
+  // fell inside a write, is the truncated-tail warning, never an error.
+  const recording::Recording a = recording::read_recording(mid);
+  if (!a.warning.empty()) {
+    EXPECT_NE(a.warning.find("truncated tail"), std::string::npos) << a.warning;
+    ASSERT_TRUE(a.truncated_tail.has_value());
+  }
+  EXPECT_GT(a.records.size(), 1000u);
+  const std::uint64_t a_last = last_sensor_seq(a);
+  EXPECT_LT(a_last, 2999u) << "the kill was meant to fall mid-run";
+
+  // After the run, killed between writes: a whole file whose missing tail is
+  // within the policy: fewer than max_records records, less than
+  // max_sample_time_s of plant time.
+  const recording::Recording b = recording::read_recording(end);
+  EXPECT_TRUE(b.warning.empty()) << b.warning;
+  EXPECT_EQ(b.header.flush_max_records(), kMaxRecords);
+  EXPECT_EQ(b.header.flush_max_sample_time_s(), kMaxSampleTimeS);
+  const std::uint64_t b_last = last_sensor_seq(b);
+  constexpr std::uint64_t kLastSeq = 2999;
+  constexpr std::uint64_t kLoopRecordsPerSample = 4;  // sensor, filtered, request, command
+  ASSERT_LE(b_last, kLastSeq);
+  EXPECT_LT((kLastSeq - b_last) * kLoopRecordsPerSample, kMaxRecords) << "last seq " << b_last;
+  EXPECT_LT(static_cast<double>(kLastSeq - b_last) * kSamplePeriodS,
+            kMaxSampleTimeS + kSamplePeriodS);
+}
+
+// Counts the participants other than itself that appear on a domain.
+class ParticipantWatcher : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit ParticipantWatcher(int domain) {
+    namespace dds = eprosima::fastdds::dds;
+    participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
+        static_cast<dds::DomainId_t>(domain), dds::PARTICIPANT_QOS_DEFAULT, this);
+  }
+  ~ParticipantWatcher() override {
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
+        participant_);
+  }
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+      ++seen_;
+    }
+  }
+  int seen() const { return seen_.load(); }
+  bool ok() const { return participant_ != nullptr; }
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  std::atomic<int> seen_{0};
+};
+
+TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStopsCleanly) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const int domain = 212;
+  const std::string d = std::to_string(domain);
+  ParticipantWatcher watcher(domain);
+  ASSERT_TRUE(watcher.ok());
+  const std::string out = dir + "/r.ehsrec";
+  const struct {
+    std::vector<std::string> extra;
+    std::vector<std::string> expect;
+  } cases[] = {
+      {{"--flush-records", "0"}, {"configuration error", "max_records", "0"}},
+      {{"--flush-sample-time", "-1"}, {"configuration error", "max_sample_time_s", "-1"}},
+      {{"--flush-period", "0"}, {"configuration error", "--flush-period"}},
+      {{"--controller", "lqr"}, {"configuration error", "lqr"}},
+      {{"--scenario", dir + "/missing.pbtxt"}, {"configuration error", "missing.pbtxt"}},
+  };
+  int n = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> argv = {ts::bin("ehs-recorder"), "--out", out, "--domain", d};
+    argv.insert(argv.end(), c.extra.begin(), c.extra.end());
+    const ts::Output o = ts::run(argv, dir + "/bad" + std::to_string(n++) + ".log", 30);
+    EXPECT_EQ(o.exit_code, 2) << o.text;
+    for (const std::string& e : c.expect) EXPECT_NE(o.text.find(e), std::string::npos) << e << ": " << o.text;
+  }
+  const ts::Output no_dir = ts::run({ts::bin("ehs-recorder"), "--out", dir + "/no/such/dir/r.ehsrec",
+                                     "--domain", d},
+                                    dir + "/nodir.log", 30);
+  EXPECT_EQ(no_dir.exit_code, 2) << no_dir.text;
+  EXPECT_NE(no_dir.text.find("no/such/dir"), std::string::npos) << no_dir.text;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(watcher.seen(), 0) << "a recorder with a bad config joined the domain";
+
+  // A good one joins, and SIGTERM closes its file whole (exit 0).
+  auto good = start_recorder({"--out", out, "--domain", d}, dir + "/good.log");
+  good->signal(SIGTERM);
+  while (good->running()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_TRUE(good->exited_ok()) << ts::read_text(dir + "/good.log");
+  EXPECT_GT(watcher.seen(), 0);
+  const recording::Recording r = recording::read_recording(out);
+  EXPECT_TRUE(r.warning.empty()) << r.warning;
+  EXPECT_EQ(r.header.source(), recording::EHS_RIG);
+}
+
+}  // namespace
+}  // namespace ehs::services
