@@ -112,6 +112,22 @@ services:
       - recordings:/var/lib/ehs/recordings
     depends_on: [supervisor, controller, filter]
 
+  # Operator console, a one-off under the "tools" profile (never started by
+  # `up`; docs/ehsctl.md):
+  #   docker-compose -f docker/compose.yml run --rm ehsctl status
+  #   docker-compose -f docker/compose.yml run --rm ehsctl reset   (then arm, start)
+  # Same network, domain and rig file as the services; no health file.
+  ehsctl:
+    <<: *ehs-service
+    profiles: [tools]
+    restart: "no"
+    healthcheck: {disable: true}
+    entrypoint:
+      - ehsctl
+      - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
+      - --domain=${EHS_DOMAIN_ID:-0}
+    command: [status]
+
 networks:
   # The project's own bridge: no port is published, so nothing outside reaches
   # the loop. Not `internal: true`: an internal network gives the containers no
