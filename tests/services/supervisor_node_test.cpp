@@ -199,6 +199,7 @@ TEST(SupervisorNode, OutOfRangeRequestsAreRejectedAndCounted) {
   rig.corrupt = 40.0;  // 4 x the 10 mA limit: a broken sender
   rig.run_to(1100);
   rig.supervisor.publish_status(0);
+  rig.bus.pump();
   ASSERT_TRUE(rig.status);
   EXPECT_GE(rig.status->rejected_out_of_range(), 20u);
   EXPECT_EQ(rig.supervisor.mode(), supervisor::Mode::kFault);
@@ -219,6 +220,7 @@ TEST(SupervisorNode, ABadReferenceStopsThePistonInsideTheStroke) {
   EXPECT_LT(max_x, soft + 0.005) << "the piston ran past the soft stroke limit";
   EXPECT_LT(max_x, 0.25);
   rig.supervisor.publish_status(0);
+  rig.bus.pump();
   EXPECT_GT(rig.status->stroke_limited(), 0u);
 }
 
@@ -230,12 +232,17 @@ TEST(SupervisorNode, PressureLimitForbidsPushingFurther) {
   rig.run_to(4000);
   const auto trace = rig.plant.take_trace();
   rig.supervisor.publish_status(0);
+  rig.bus.pump();
   ASSERT_TRUE(rig.status);
   EXPECT_GT(rig.status->pressure_limited(), 0u);
   // Over pressure in chamber 2 forbids u < 0 (model doc eq. 3), in chamber 1 u > 0.
   for (const auto& row : trace) {
-    if (row.sensor.p2 >= limit) EXPECT_GE(row.u_applied_ma, 0.0) << row.k;
-    if (row.sensor.p1 >= limit) EXPECT_LE(row.u_applied_ma, 0.0) << row.k;
+    if (row.sensor.p2 >= limit) {
+      EXPECT_GE(row.u_applied_ma, 0.0) << row.k;
+    }
+    if (row.sensor.p1 >= limit) {
+      EXPECT_LE(row.u_applied_ma, 0.0) << row.k;
+    }
   }
 }
 
@@ -270,7 +277,7 @@ TEST(SupervisorNode, UnknownCommandKindIsRejectedWithAReason) {
   c.request_id(77);
   c.command(static_cast<msg::ModeCommandKind>(42));
   rig.supervisor.on_command(c, 0);
-  rig.bus.pump(1);
+  rig.bus.pump();
   ASSERT_FALSE(rig.acks.empty());
   EXPECT_FALSE(rig.acks.back().accepted());
   EXPECT_EQ(rig.acks.back().request_id(), 77u);
