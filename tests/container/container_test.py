@@ -49,7 +49,9 @@ FAULT_SEEN_TIMEOUT_S = 10    # safe state, health change after a fault
 RECOVER_TIMEOUT_S = 40       # restart policy + rejoin + a stats period
 REALTIME_END_TIMEOUT_S = 120  # the 20 s scenario, plus start-up
 POLL_S = 0.5
-DISCONNECT_SCENARIO_S = 45   # plant time for fault + recovery + a tail to check
+RECOVERY_SCENARIO_S = 60     # plant time for fault + recovery + a tail to check
+REJOIN_TIMEOUT_S = 15
+TAIL_SAMPLES = 1000
 SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
 SOURCE_SAFE = 1
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
@@ -267,6 +269,18 @@ class Rig:
         self.wait("healthy: " + " ".join(services),
                   lambda: all(self.health(s) == "healthy" for s in services), timeout)
 
+    def ehsctl(self, *cmd, check=True):
+        """The compose one-off `ehsctl` (profile tools) on the rig's network."""
+        res = self.dc("run", "--rm", "-T", "ehsctl", *cmd, timeout=RUN_TIMEOUT_S, check=check)
+        h.log("[%s] %s: ehsctl %s -> exit %d: %s" % (self.project, self.stamp(), " ".join(cmd),
+              res.returncode, " | ".join(res.stdout.strip().splitlines()[-3:])))
+        return res
+
+    def operate(self):
+        """Clears the latched fault and runs again: reset, arm, start."""
+        for cmd in ("reset", "arm", "start"):
+            self.ehsctl(cmd)
+
     def dump(self):
         for s in COMPOSE_SERVICES:
             try:
@@ -355,7 +369,11 @@ def realtime_rig(t, args, name, domain, duration_s=None):
 
 
 def safe_state_line(rig):
-    lines = [l for l in rig.logs("supervisor").splitlines() if "safe state:" in l]
+    """The supervisor's last log line of a latched safe state (FAULT), or None.
+    Unlatched "controller stale ... until a fresh request" lines do not count:
+    a busy host produces them without any fault."""
+    lines = [l for l in rig.logs("supervisor").splitlines()
+             if "safe state:" in l and "[FAULT]" in l]
     return lines[-1] if lines else None
 
 
@@ -390,48 +408,91 @@ def test_kill_controller(args):
         h.log("plant held on the null safe command to the end (%d samples)" % len(plant))
 
 
+def rejoin_controller(rig, ctl):
+    """Waits for the reconnected controller to be fed again. Known limit: a
+    Fast DDS 2.9 participant keeps the multicast membership and sockets of the
+    interface it had at creation, and after `network connect` it was not
+    rediscovered; then it is restarted (what an operator would do)."""
+    try:
+        rig.wait_healthy(("controller",), REJOIN_TIMEOUT_S)
+        return True
+    except h.Failure:
+        h.log("[%s] %s: KNOWN LIMIT: the reconnected controller did not rejoin within %ds; "
+              "docker restart controller" % (rig.project, rig.stamp(), REJOIN_TIMEOUT_S))
+        h.run(["docker", "restart", "--time", "5", ctl], RUN_TIMEOUT_S)
+        rig.wait_healthy(("controller",), RECOVER_TIMEOUT_S)
+        return False
+
+
+def request_misses(sup_log):
+    found = re.findall(r"ehs/valve_request @ ehs-supervisor: .*?watchdog misses (\d+)", sup_log)
+    return int(found[-1]) if found else 0
+
+
 def test_disconnect(args):
     h.require_engine()
     with h.TestRun("disconnect") as t:
-        rig = realtime_rig(t, args, "disconnect", 63, DISCONNECT_SCENARIO_S)
+        rig = realtime_rig(t, args, "disconnect", 63, RECOVERY_SCENARIO_S)
         net = "%s_rig" % rig.project
         ctl = rig.cid("controller")
         h.run(["docker", "network", "disconnect", net, ctl], h.ENGINE_TIMEOUT_S)
         h.log("[%s] %s: controller disconnected" % (rig.project, rig.stamp()))
-        rig.wait("supervisor in its safe state", lambda: safe_state_line(rig) is not None,
+        rig.wait("supervisor in its latched safe state", lambda: safe_state_line(rig) is not None,
                  FAULT_SEEN_TIMEOUT_S)
         h.log("supervisor: %s" % safe_state_line(rig))
         rig.wait("controller unhealthy (cut off)",
                  lambda: rig.health("controller") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
         h.run(["docker", "network", "connect", net, ctl], h.ENGINE_TIMEOUT_S)
         h.log("[%s] %s: controller reconnected" % (rig.project, rig.stamp()))
-        rig.wait_healthy(("controller", "supervisor"), RECOVER_TIMEOUT_S)
+        rejoined = rejoin_controller(rig, ctl)
+        status = rig.ehsctl("status").stdout
+        if "FAULT" not in status:
+            raise h.Failure("the reconnect alone left the latch: ehsctl status says\n" + status)
+        rig.operate()
+        rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
         plant = finish_and_read(rig)
-        sup = rig.logs("supervisor")
-        h.log("supervisor at stop: %s" % [l for l in sup.splitlines() if "valve_request" in l][-1:])
-        misses = re.findall(r"ehs/valve_request @ ehs-supervisor: .*?watchdog misses (\d+)", sup)
-        if not misses or int(misses[-1]) == 0:
-            raise h.Failure("supervisor counted no request misses:\n%s" % sup[-2000:])
-        last = sources_after(plant, int(plant[-1]["k"]) - 1000)
-        h.log("plant's last 1000 commands by source: %s" % last)
+        misses = request_misses(rig.logs("supervisor"))
+        h.log("supervisor counted %d request misses; controller rejoined by itself: %s"
+              % (misses, rejoined))
+        if misses == 0:
+            raise h.Failure("supervisor counted no request misses")
+        last = sources_after(plant, int(plant[-1]["k"]) - TAIL_SAMPLES)
+        h.log("plant's last %d commands by source: %s" % (TAIL_SAMPLES, last))
         if last.get(SOURCE_REQUEST, 0) == 0:
-            raise h.Failure("tracking did not resume after the reconnect")
+            raise h.Failure("tracking did not resume after reconnect, reset, arm, start")
 
 
 def test_restart(args):
     h.require_engine()
     with h.TestRun("restart") as t:
-        rig = realtime_rig(t, args, "restart", 64, DISCONNECT_SCENARIO_S)
+        rig = realtime_rig(t, args, "restart", 64, RECOVERY_SCENARIO_S)
         pid = rig.inspect("controller", "{{.State.Pid}}")
         os.kill(int(pid), 9)  # a crash, not a docker stop: the restart policy applies
         h.log("[%s] %s: controller (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
         rig.wait("controller restarted by its policy",
                  lambda: rig.status("controller")[2] >= 1, RECOVER_TIMEOUT_S)
-        rig.wait_healthy(("controller", "supervisor"), RECOVER_TIMEOUT_S)
+        rig.wait_healthy(("controller",), RECOVER_TIMEOUT_S)
+        rig.wait("supervisor latched", lambda: safe_state_line(rig) is not None,
+                 FAULT_SEEN_TIMEOUT_S)
+        status = rig.ehsctl("status").stdout
+        if "FAULT" not in status:
+            raise h.Failure("a restarted controller cleared the latch: ehsctl status says\n"
+                            + status)
+        rig.operate()
+        rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
+
+        # The supervisor itself crashes: what mode does it come back in?
+        pid = rig.inspect("supervisor", "{{.State.Pid}}")
+        os.kill(int(pid), 9)
+        h.log("[%s] %s: supervisor (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
+        rig.wait("supervisor restarted by its policy",
+                 lambda: rig.status("supervisor")[2] >= 1, RECOVER_TIMEOUT_S)
+        rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
+        status = rig.ehsctl("status").stdout
+        h.log("restarted supervisor: %s" % " | ".join(status.strip().splitlines()[:3]))
         plant = finish_and_read(rig)
-        last = sources_after(plant, int(plant[-1]["k"]) - 1000)
-        h.log("supervisor: %s; plant's last 1000 commands by source: %s"
-              % (safe_state_line(rig), last))
+        last = sources_after(plant, int(plant[-1]["k"]) - TAIL_SAMPLES)
+        h.log("plant's last %d commands by source: %s" % (TAIL_SAMPLES, last))
         if last.get(SOURCE_REQUEST, 0) == 0:
             raise h.Failure("the rig did not recover: no request reached the plant at the end")
 
