@@ -1,7 +1,7 @@
 // ehsctl through its real command line against the four real services
 // (operated lockstep rig: supervisor_auto_run false), and the fault tests
 // that need separate processes: a SIGSTOPped controller, NaN requests.
-// Domains 200-239 (one per test).
+// Domains 200-209 (one per test; Fast DDS allows ids up to 232).
 #include <signal.h>
 
 #include <chrono>
@@ -140,10 +140,10 @@ TEST(Ehsctl, DrivesTheRigThroughItsCommandLine) {
 TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {
   const ts::ScopedDir tmp;
   ts::write_text(tmp.path + "/rig.pbtxt", "\n");
-  Ctl ctl{tmp.path, "239", tmp.path + "/rig.pbtxt"};
+  Ctl ctl{tmp.path, "209", tmp.path + "/rig.pbtxt"};
   ts::Output o = ctl({"--timeout", "0.5", "status"});
   EXPECT_EQ(o.exit_code, 4) << o.text;
-  EXPECT_TRUE(has(o, "no supervisor answered within 0.5 s on DDS domain 239")) << o.text;
+  EXPECT_TRUE(has(o, "no supervisor answered within 0.5 s on DDS domain 209")) << o.text;
   EXPECT_EQ(ctl({"--timeout", "0.5", "arm"}).exit_code, 4);
   o = ctl({"switch", "lqr"});
   EXPECT_EQ(o.exit_code, 2) << o.text;
