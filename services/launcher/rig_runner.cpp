@@ -21,6 +21,7 @@
 #include "services/app/trace_files.h"
 #include "services/launcher/child_process.h"
 #include "services/pubsub/dds_participant.h"
+#include "services/recorder/recorder_status.h"
 #include "services/topics/topic_names.h"
 
 namespace ehs::services {
@@ -184,6 +185,35 @@ RigRunResult run_rig(const RigRunRequest& req) {
         argv_for(topics::kServiceController,
                  {"--controller", req.law, "--trace-out", controller_record}));
   start(topics::kServiceFilter, argv_for(topics::kServiceFilter, {}));
+  if (!req.record_file.empty()) {
+    // The recorder must hear the filter, controller and supervisor before the
+    // first sample: loop topics are volatile, a late match loses samples.
+    const auto ready_by = std::chrono::steady_clock::now() +
+                          std::chrono::duration<double>(req.rig.timing().startup_timeout_s());
+    for (;;) {
+      {
+        std::lock_guard<std::mutex> lock(reports.mu);
+        const auto it = reports.states.find(kRecorder);
+        if (it != reports.states.end() &&
+            recorder::matched_from_detail(it->second.detail().to_string()) >=
+                recorder::kLoopTopics - 1) {
+          break;
+        }
+      }
+      for (auto& c : children) {
+        if (c->poll()) {
+          throw RigFailure(c->name() + " " + c->describe() + " before the run started" +
+                           "\n  last lines of " + c->name() + ".log:" +
+                           log_tail(req.work_dir + "/" + c->name() + ".log"));
+        }
+      }
+      if (std::chrono::steady_clock::now() > ready_by) {
+        throw RigFailure(std::string(kRecorder) + " did not match the loop writers within " +
+                         std::to_string(req.rig.timing().startup_timeout_s()) + " s");
+      }
+      std::this_thread::sleep_for(kMonitorPoll);
+    }
+  }
   ChildProcess& plant =
       start(topics::kServicePlant, argv_for(topics::kServicePlant, {"--trace-out", plant_record}));
 

@@ -11,6 +11,8 @@
 // SIGINT/SIGTERM stop it cleanly (file flushed and closed, exit 0). A kill -9
 // loses at most what the flush policy buffers (docs/recording.md).
 
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -28,6 +30,7 @@
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
 #include "services/recorder/recorder_node.h"
+#include "services/recorder/recorder_status.h"
 #include "services/recorder/rig_header.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
@@ -54,10 +57,17 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   DdsParticipant dds(c.rig, c.qos_file, kName);
   ServiceReporter report(dds, kName);
   std::vector<std::unique_ptr<Subscription>> subs;
+  // Matched writers per loop topic (DDS threads write, the loop below reads).
+  std::array<std::atomic<int>, recorder::kLoopTopics> loop_writers{};
   auto add = [&](auto* tag, const char* topic, TopicKind kind, auto on_sample) {
     using M = std::remove_pointer_t<decltype(tag)>;
+    ReaderEvents ev;
+    if (is_loop(kind)) {
+      std::atomic<int>& n = loop_writers.at(subs.size());  // loop topics come first
+      ev.on_matched = [&n](int writers, std::int64_t) { n.store(writers); };
+    }
     subs.push_back(dds.subscribe<M>(
-        topic, kind, [on_sample](const M& m, std::int64_t) { on_sample(m); }));
+        topic, kind, [on_sample](const M& m, std::int64_t) { on_sample(m); }, ev));
   };
   add(static_cast<msg::SensorSample*>(nullptr), topics::kSensorSample, TopicKind::kLoop,
       [&node](const msg::SensorSample& m) { node.on_sensor(m); });
@@ -77,13 +87,26 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
       [&node](const msg::TimingStats& m) { node.on_timing(m); });
   add(static_cast<msg::ServiceState*>(nullptr), topics::kServiceState, TopicKind::kState,
       [&node](const msg::ServiceState& m) { node.on_service_state(m); });
-  report.state(msg::LIFECYCLE_ACTIVE, ro.out);
+  int reported_matched = -1;
+  auto matched_topics = [&loop_writers] {
+    int n = 0;
+    for (const auto& w : loop_writers) n += w.load() > 0;
+    return n;
+  };
+  auto report_matched = [&] {
+    const int n = matched_topics();
+    if (n == reported_matched) return;
+    reported_matched = n;
+    report.state(msg::LIFECYCLE_ACTIVE, recorder::matched_detail(n));
+  };
+  report_matched();
   log_line(kName, "recording to " + ro.out);
 
   const std::int64_t flush_ns = to_ns(ro.flush_period_s);
   std::int64_t next_flush = wall_clock_ns() + flush_ns;
   bool failed = false;
   run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+    report_matched();
     if (now >= next_flush) {
       node.flush();
       next_flush = now + flush_ns;
