@@ -52,9 +52,22 @@ ehs_add_test(services_recorder_integration_test
 target_compile_definitions(services_recorder_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_recorder_integration_test ehs-rig ehs-recorder ehs-sim)
 # 18 rig runs of 2 s with figures: about a minute or two; in the default suite too.
-ehs_add_test(services_recorder_table1_test
-  SOURCES recorder_table1_test.cpp
-  LIBS ehs_rig_launcher ehs_recording
-  LABELS "integration;slow")
+# Not ehs_add_test: it takes one label; this test has two.
+add_executable(services_recorder_table1_test recorder_table1_test.cpp)
+target_include_directories(services_recorder_table1_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_recorder_table1_test PRIVATE ehs_rig_launcher ehs_recording
+  GTest::gtest_main ehs_warnings)
+gtest_discover_tests(services_recorder_table1_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "integration\\;slow")
 target_compile_definitions(services_recorder_table1_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_recorder_table1_test ehs-rig ehs-recorder ehs-sim)
+
+# Real-time supervisor fault test (issue 4): wall-clock timing, so serial too.
+add_executable(services_supervisor_realtime_test supervisor_realtime_fault_test.cpp)
+target_include_directories(services_supervisor_realtime_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_supervisor_realtime_test PRIVATE ehs_rig_launcher GTest::gtest_main
+  ehs_warnings)
+gtest_discover_tests(services_supervisor_realtime_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration RUN_SERIAL TRUE)
+target_compile_definitions(services_supervisor_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_supervisor_realtime_test ehs-rig ehs-sim)

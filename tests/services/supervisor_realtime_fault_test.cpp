@@ -1,0 +1,71 @@
+// Real time: a SIGSTOPped controller (alive as a process, silent on the
+// topics) is answered by the supervisor's miss policy: the valve is in its
+// safe state within 10 ms (10 samples) of the last answered sample, and the
+// fault latches when the DDS liveliness of its requests expires.
+#include <signal.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "integration_helpers.h"
+#include "services/app/trace_files.h"
+
+namespace ts = ehs::services::testing_support;
+using ehs::services::ChildProcess;
+
+namespace {
+
+TEST(SupervisorRealTime, StoppedControllerGoesSafeWithin10MsAndTheFaultLatches) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 3.0);
+  ts::write_text(dir + "/rig.pbtxt", "clock: REAL_TIME\n");
+  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable", "--rig",
+                                           dir + "/rig.pbtxt", "--domain", "204"};
+  auto args = [&](const char* svc, std::vector<std::string> extra) {
+    std::vector<std::string> a = {ts::bin(svc)};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
+  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
+                    dir + "/ctrl.log");
+  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}),
+                     dir + "/plant.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(2000));
+  ::kill(ctrl.pid(), SIGSTOP);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (plant.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(ctrl.pid(), SIGCONT);
+  ASSERT_TRUE(plant.exited_ok()) << ts::read_text(dir + "/plant.log");
+  for (ChildProcess* p : {&filter, &ctrl, &sup}) p->stop(std::chrono::milliseconds(3000));
+  const std::string sup_log = ts::read_text(dir + "/sup.log");
+  EXPECT_NE(sup_log.find("safe state: controller stale"), std::string::npos) << sup_log;
+  EXPECT_NE(sup_log.find("[FAULT]"), std::string::npos) << sup_log;
+
+  const auto trace = ehs::services::read_plant_trace(dir + "/plant.csv");
+  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE);
+  std::size_t first_safe = trace.size();
+  std::size_t last_fresh = 0;
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    if (trace[k].source == safe && trace[k].fresh) {
+      first_safe = k;
+      break;
+    }
+    if (trace[k].fresh) last_fresh = k;
+  }
+  ASSERT_LT(first_safe, trace.size()) << "never safe";
+  EXPECT_GT(last_fresh, 1000u) << "the controller answered before the stop";
+  EXPECT_LE(first_safe - last_fresh, 10u) << "10 ms of real time at 1 kHz";
+  for (std::size_t k = first_safe; k < trace.size(); ++k) ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
+}
+
+}  // namespace
