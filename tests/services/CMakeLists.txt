@@ -52,13 +52,14 @@ ehs_add_test(services_recorder_integration_test
 target_compile_definitions(services_recorder_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_recorder_integration_test ehs-rig ehs-recorder ehs-sim)
 # 18 rig runs of 2 s with figures: about a minute or two; in the default suite too.
-# Not ehs_add_test: it takes one label; this test has two.
+# Not ehs_add_test: two labels (gtest_discover_tests cannot pass a list), so
+# the tests are found in the source and labelled here.
 add_executable(services_recorder_table1_test recorder_table1_test.cpp)
 target_include_directories(services_recorder_table1_test PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(services_recorder_table1_test PRIVATE ehs_rig_launcher ehs_recording
   GTest::gtest_main ehs_warnings)
-gtest_discover_tests(services_recorder_table1_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "integration\\;slow")
+gtest_add_tests(TARGET services_recorder_table1_test TEST_LIST EHS_RECORDER_TABLE1_TESTS)
+set_tests_properties(${EHS_RECORDER_TABLE1_TESTS} PROPERTIES LABELS "integration;slow" TIMEOUT 900)
 target_compile_definitions(services_recorder_table1_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_recorder_table1_test ehs-rig ehs-recorder ehs-sim)
 
