@@ -1,5 +1,7 @@
 #include "services/pubsub/dds_participant.h"
 
+#include <mutex>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
@@ -19,6 +21,11 @@ Duration_t seconds(double s) { return Duration_t(static_cast<long double>(s)); }
 dds::DomainParticipantFactory* factory_with_profiles(const std::string& qos_file) {
   dds::DomainParticipantFactory* f = dds::DomainParticipantFactory::get_instance();
   // Loading the same file twice is harmless; a missing or malformed one is not.
+  // Not at the same time, though: Fast DDS's profile manager is not
+  // thread-safe, and two threads loading at once (ehs-rig table1 --parallel)
+  // make the second fail with "Error adding profile".
+  static std::mutex load_mu;
+  std::lock_guard<std::mutex> lock(load_mu);
   if (f->load_XML_profiles_file(qos_file) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("cannot load the QoS profile file " + qos_file +
                    " (missing, or not a Fast DDS XML profile file)");
