@@ -23,7 +23,8 @@ for k in 150 600; do case_ "k1 = $k" narc $c2 "controller { narc { k1: $k } }"; 
 for e in 100 1000; do case_ "eta2 = $e" narc $c2 "controller { narc { eta2: $e } }"; done
 case_ "eps_h1 / 1000" narc $c2 "controller { narc { eps_h1: 0.1156 } }"
 echo "== the shipped gains need the valve lag and the 10 Hz pressure filter"
-case_ "valve lag off" narc $c2 "plant { valve { enabled: false } }"
+# Without the lag the plant needs 62.5 us sub-steps (docs/plant-model.md).
+case_ "valve lag off" narc $c2 "plant { valve { enabled: false } integration_substep_s: 62.5e-6 }"
 case_ "pressure filter off" narc $c2 "filter { pressure_filter_enabled: false }"
 echo "== robustness probes (the plant differs from the controller's model)"
 for p in probes/valve_gain_minus30.pbtxt probes/supply_8mpa.pbtxt; do
