@@ -289,8 +289,10 @@ void SupervisorNode::poll(std::int64_t now_ns) {
                         supervisor::time_text(newest_sensor_->stamp().sample_time_s()),
                     now_ns);
   }
-  if (queued_.empty() || now_ns - last_step_wall_ns_ <= kIdleCommandWaitNs || !newest_sensor_) {
-    return;
+  const bool may_step = started_ || start_ == SupervisorStart::kOperated;
+  if (queued_.empty() || now_ns - last_step_wall_ns_ <= kIdleCommandWaitNs || !newest_sensor_ ||
+      !may_step) {
+    return;  // auto-run: commands wait for the first request (force_running needs INIT)
   }
   if (!stepped_seq_ || *stepped_seq_ < newest_sensor_->stamp().seq()) {
     // The pending sample is stepped without its request, and answered.

@@ -286,3 +286,43 @@ TEST(SupervisorNode, UnknownCommandKindIsRejectedWithAReason) {
 
 }  // namespace
 }  // namespace ehs::services
+
+namespace ehs::services {
+namespace {
+
+// Auto-run before the first request: a command waits (poll does not step it),
+// so the supervisor is still in INIT when the controller's first request
+// forces it RUNNING, and the command is answered then.
+TEST(SupervisorNode, AutoRunCommandBeforeTheFirstRequestWaitsForIt) {
+  const config::Scenario s = scenario(1.0);
+  const LoopSettings settings = make_loop_settings(s, config::RigConfig());
+  InMemoryBus bus;
+  std::vector<msg::ModeAck> acks;
+  bus.subscribe<msg::ModeAck>(topics::kModeAck,
+                              [&](const msg::ModeAck& a, std::int64_t) { acks.push_back(a); });
+  SupervisorNode sup(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
+                     bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus),
+                     SupervisorStart::kAutoRun, &bus.publisher<msg::ModeAck>(topics::kModeAck));
+  msg::SensorSample m;
+  m.p1(2e6);
+  m.p2(2e6);
+  sup.on_sensor(m, 0);
+  msg::ModeCommand c;
+  c.request_id(5);
+  c.command(msg::MODE_CMD_HOLD);
+  sup.on_command(c, 0);
+  sup.poll(1'000'000'000);
+  bus.pump();
+  EXPECT_TRUE(acks.empty());
+  EXPECT_EQ(sup.mode(), supervisor::Mode::kInit);
+  msg::ValveRequest r;
+  r.law(msg::LAW_PID);
+  sup.on_request(r, 0);
+  bus.pump();
+  ASSERT_EQ(acks.size(), 1u);
+  EXPECT_TRUE(acks[0].accepted());
+  EXPECT_EQ(sup.mode(), supervisor::Mode::kHold);
+}
+
+}  // namespace
+}  // namespace ehs::services
