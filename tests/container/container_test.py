@@ -52,6 +52,8 @@ POLL_S = 0.5
 RECOVERY_SCENARIO_S = 60     # plant time for fault + recovery + a tail to check
 REJOIN_TIMEOUT_S = 15
 TAIL_SAMPLES = 1000
+KILL_SCENARIO_S = 20
+MISSES_TO_FAULT = 100        # as max_missed_requests in rig/realtime_udp_container.pbtxt
 SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
 SOURCE_SAFE = 1
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
@@ -186,9 +188,11 @@ class Rig:
         self.file = os.path.join(args.source_dir, "docker", "compose.yml")
         self.project = t.name(name)
         self.files = ["-f", self.file]
+        self.rig_file = rig
         scenario = "condition1_nominal.pbtxt"
         if duration_s is not None:
             scenario = self.longer_scenario(args, duration_s)
+            rig = "/etc/ehs/rig.pbtxt"
         t.add_project(self.compose + self.files, self.project)
         self.env = dict(os.environ, EHS_IMAGE=args.image, EHS_RIG=rig,
                         EHS_DOMAIN_ID=str(domain), EHS_CONTROLLER="narc", EHS_GAINS="stable",
@@ -196,14 +200,17 @@ class Rig:
         self.t0 = time.monotonic()
 
     def longer_scenario(self, args, duration_s):
-        """The nominal scenario lasting duration_s, mounted into every service
-        by a compose override file (room for a fault and a recovery)."""
+        """The nominal scenario lasting duration_s (room for a fault and a
+        recovery) and escalating to FAULT after MISSES_TO_FAULT missing
+        requests, mounted into every service by a compose override file."""
         src = os.path.join(args.source_dir, "configs", "condition1_nominal.pbtxt")
         with open(src) as f:
             text = f.read()
         text, n = re.subn(r"(?m)^duration_s: .*$", "duration_s: %g" % duration_s, text)
         if n != 1:
             raise h.Failure("%s: no duration_s line to replace" % src)
+        # Busy shared host: 20 in a row (the default) happened without a fault.
+        text += "\nsupervisor { miss_policy { escalate_after_misses: %d } }\n" % MISSES_TO_FAULT
         out = os.path.join(os.path.abspath(args.log_dir), self.project)
         os.makedirs(out, exist_ok=True)
         os.chmod(out, 0o755)
@@ -211,11 +218,15 @@ class Rig:
             f.write(text)
         os.chmod(os.path.join(out, "scenario.pbtxt"), 0o644)
         mount = "%s/scenario.pbtxt:/etc/ehs/scenario.pbtxt:ro" % out
+        # The rig file of the source tree under test (the image ships the same
+        # one when container.image built it from this tree).
+        rig_src = os.path.join(args.source_dir, "configs", self.rig_file)
+        rig_mount = "%s:/etc/ehs/rig.pbtxt:ro" % rig_src
         override = os.path.join(out, "compose.override.yml")
         with open(override, "w") as f:
             f.write("services:\n")
             for s in COMPOSE_SERVICES:
-                f.write("  %s:\n    volumes: [\"%s\"]\n" % (s, mount))
+                f.write("  %s:\n    volumes: [\"%s\", \"%s\"]\n" % (s, mount, rig_mount))
         self.files += ["-f", override]
         return "/etc/ehs/scenario.pbtxt"
 
@@ -387,7 +398,7 @@ def finish_and_read(rig):
 def test_kill_controller(args):
     h.require_engine()
     with h.TestRun("kill") as t:
-        rig = realtime_rig(t, args, "kill", 62)
+        rig = realtime_rig(t, args, "kill", 62, KILL_SCENARIO_S)
         h.run(["docker", "kill", rig.cid("controller")], h.ENGINE_TIMEOUT_S)
         h.log("[%s] %s: controller killed" % (rig.project, rig.stamp()))
         rig.wait("supervisor in its safe state", lambda: safe_state_line(rig) is not None,
