@@ -4,6 +4,11 @@
 // Domains 200-209 (one per test; Fast DDS allows ids up to 232).
 #include <signal.h>
 
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
 #include <chrono>
 #include <memory>
 #include <string>
@@ -224,6 +229,73 @@ TEST(SupervisorFaults, OutOfRangeRequestsAreRejectedAndCounted) {
   EXPECT_FALSE(has(o, "\"rejected_out_of_range\":0,")) << o.text;
   const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
   for (const auto& row : trace) ASSERT_LE(std::fabs(row.u_applied_ma), 10.0) << row.k;
+}
+
+// ehs-rig run (auto-run) with a scenario changed by `edit`; the rig's CSV rows
+// as numbers (columns of ehs-sim's --out: t, xd, x1, x2, p1, p2, u, ...).
+template <class Edit>
+std::vector<std::vector<double>> rig_rows(const std::string& dir, const char* domain, Edit edit) {
+  ehs::config::Scenario sc = ehs::config::load_scenario("condition1_nominal.pbtxt");
+  ehs::config::apply_gains_preset(ehs::config::gains_preset_file("stable"), &sc);
+  sc.set_duration_s(4.0);
+  edit(sc);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(sc, &text);
+  ts::write_text(dir + "/scenario.pbtxt", text);
+  const ts::Output o = ts::run({ts::bin("ehs-rig"), "run", dir + "/scenario.pbtxt", "--domain",
+                                domain, "--out", dir + "/rig.csv"},
+                               dir + "/rig.log");
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(dir + "/rig.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) r.push_back(std::strtod(cell.c_str(), nullptr));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+constexpr std::size_t kX1 = 2, kP1 = 4, kP2 = 5, kU = 6;
+
+// A bad reference (0.3 m, past the 0.25 m end stops): the supervisor's soft
+// stroke limit stops the piston inside the stroke.
+TEST(SupervisorFaults, BadReferenceStopsThePistonInsideTheStrokeInTheRig) {
+  const ts::ScopedDir tmp;
+  const auto rows = rig_rows(tmp.path, "205", [](ehs::config::Scenario& s) {
+    s.mutable_reference()->mutable_sine()->set_amplitude_m(0.3);
+  });
+  ASSERT_GT(rows.size(), 3000u);
+  double max_x = 0.0;
+  for (const auto& r : rows) max_x = std::max(max_x, std::fabs(r[kX1]));
+  EXPECT_GT(max_x, 0.23);
+  EXPECT_LT(max_x, 0.245) << "past the soft limit 0.24 m";
+}
+
+// A low chamber pressure limit: while a chamber is at it, no command pushes it further.
+TEST(SupervisorFaults, PressureLimitInTheRig) {
+  const ts::ScopedDir tmp;
+  const double limit = 3.0e6;
+  const auto rows = rig_rows(tmp.path, "206", [&](ehs::config::Scenario& s) {
+    s.mutable_supervisor()->mutable_pressure()->set_max_pressure_pa(limit);
+  });
+  ASSERT_GT(rows.size(), 3000u);
+  std::size_t at_limit = 0;
+  for (const auto& r : rows) {
+    if (r[kP2] >= limit) {
+      ++at_limit;
+      EXPECT_GE(r[kU], 0.0) << "t=" << r[0];
+    }
+    if (r[kP1] >= limit) {
+      ++at_limit;
+      EXPECT_LE(r[kU], 0.0) << "t=" << r[0];
+    }
+  }
+  EXPECT_GT(at_limit, 0u) << "the limit was never reached: the test proves nothing";
 }
 
 }  // namespace
