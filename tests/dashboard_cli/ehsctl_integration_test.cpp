@@ -199,6 +199,36 @@ TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatch
   for (std::size_t k = first_safe; k < trace.size(); ++k) ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
 }
 
+// A controller-lost fault latches until reset; reset, arm and start resume.
+TEST(SupervisorFaults, ControllerLostFaultLatchesUntilResetAndReArmResumes) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "207", "supervisor_auto_run: false\n", 600.0, "narc");
+  Ctl ctl{tmp.path, "207", rig.rig};
+  ASSERT_EQ(ctl({"status"}).exit_code, 0);
+  ASSERT_EQ(ctl({"arm"}).exit_code, 0);
+  ASSERT_EQ(ctl({"start"}).exit_code, 0);
+  ::kill(rig.ctrl->pid(), SIGSTOP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ts::Output o = ctl({"status"});
+  EXPECT_TRUE(has(o, "mode:        FAULT (valve safe)")) << o.text;
+  EXPECT_TRUE(has(o, "controller lost")) << o.text;
+  ::kill(rig.ctrl->pid(), SIGCONT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  o = ctl({"start"});
+  EXPECT_EQ(o.exit_code, 3) << o.text;
+  EXPECT_TRUE(has(o, "reset first")) << o.text;
+  o = ctl({"status"});
+  EXPECT_TRUE(has(o, "mode:        FAULT")) << "still latched with the controller back: " << o.text;
+  EXPECT_EQ(ctl({"reset"}).exit_code, 0);
+  EXPECT_EQ(ctl({"arm"}).exit_code, 0);
+  o = ctl({"start"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  o = ctl({"--json", "status"});
+  EXPECT_TRUE(has(o, "\"mode\":\"RUNNING\",\"active_law\":\"narc\",\"safe_state\":false")) << o.text;
+  EXPECT_TRUE(has(ctl({"faults"}), "controller lost"));
+}
+
 // Test-only fault injection on the controller: NaN requests from t = 0.5 s.
 TEST(SupervisorFaults, NanRequestsAreRejectedCountedAndLatchAFault) {
   const ts::ScopedDir tmp;
