@@ -1,0 +1,40 @@
+#include "services/launcher/table1_figures.h"
+
+#include "recording/recording.h"
+#include "recording/report/figures.h"
+
+namespace ehs::services {
+
+std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
+                                                const std::string& dir) {
+  std::vector<std::string> files;
+  files.reserve(cases.size());
+  for (const sim::Table1Case& c : cases) {
+    files.push_back(dir + "/" + c.scenario.name() + "_" + c.law + (c.noisy ? "_noise" : "") +
+                    ".ehsrec");
+  }
+  return files;
+}
+
+void write_table1_figures(const std::vector<sim::Table1Case>& cases,
+                          const std::vector<std::string>& files, const std::string& dir) {
+  namespace report = recording::report;
+  const report::PlotScript plot = report::default_plot_script();
+  for (const bool noisy : {false, true}) {
+    for (int condition = 1; condition <= 3; ++condition) {
+      std::vector<recording::Recording> runs;
+      std::string stem;
+      for (std::size_t i = 0; i < cases.size(); ++i) {
+        if (cases[i].noisy != noisy || cases[i].condition != condition) continue;
+        runs.push_back(recording::read_recording(files[i]));
+        stem = cases[i].scenario.name() + (noisy ? "_noise" : "");
+        if (cases[i].law == "narc") {
+          report::plot_recording(plot, runs.back(), dir + "/" + stem + "_narc", {});
+        }
+      }
+      if (!runs.empty()) report::plot_comparison(plot, runs, {}, dir + "/" + stem + "_compare.png", {});
+    }
+  }
+}
+
+}  // namespace ehs::services

@@ -1,0 +1,23 @@
+#pragma once
+// The recordings and figures of `ehs-rig table1 --record-dir DIR`, named and
+// grouped as `ehs-sim table1 --record-dir` names them, so the two directories
+// can be compared file by file. Drawing is recording/report/figures.h's.
+
+#include <string>
+#include <vector>
+
+#include "sim/table1.h"
+
+namespace ehs::services {
+
+// DIR/<scenario>_<law>[_noise].ehsrec for every case, in case order.
+std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
+                                                const std::string& dir);
+
+// Per condition and noise case: DIR/<scenario>[_noise]_compare.png (PID, DRC
+// and NARC overlaid) and the full figure set of the NARC run in
+// DIR/<scenario>[_noise]_narc/. Throws RecordingError or PlotError.
+void write_table1_figures(const std::vector<sim::Table1Case>& cases,
+                          const std::vector<std::string>& files, const std::string& dir);
+
+}  // namespace ehs::services
