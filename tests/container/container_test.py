@@ -53,7 +53,10 @@ RECOVERY_SCENARIO_S = 60     # plant time for fault + recovery + a tail to check
 REJOIN_TIMEOUT_S = 15
 TAIL_SAMPLES = 1000
 KILL_SCENARIO_S = 20
-MISSES_TO_FAULT = 100        # as max_missed_requests in rig/realtime_udp_container.pbtxt
+# Busy shared host (load 7 on 2 cores): 100 requests in a row went missing
+# with every process alive; at 1000 the 0.5 s liveliness lease of the
+# container rig file is what catches a dead or cut-off controller.
+MISSES_TO_FAULT = 1000
 SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
 SOURCE_SAFE = 1
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
@@ -209,7 +212,6 @@ class Rig:
         text, n = re.subn(r"(?m)^duration_s: .*$", "duration_s: %g" % duration_s, text)
         if n != 1:
             raise h.Failure("%s: no duration_s line to replace" % src)
-        # Busy shared host: 20 in a row (the default) happened without a fault.
         text += "\nsupervisor { miss_policy { escalate_after_misses: %d } }\n" % MISSES_TO_FAULT
         out = os.path.join(os.path.abspath(args.log_dir), self.project)
         os.makedirs(out, exist_ok=True)
@@ -225,7 +227,7 @@ class Rig:
         override = os.path.join(out, "compose.override.yml")
         with open(override, "w") as f:
             f.write("services:\n")
-            for s in COMPOSE_SERVICES:
+            for s in COMPOSE_SERVICES + ("ehsctl",):
                 f.write("  %s:\n    volumes: [\"%s\", \"%s\"]\n" % (s, mount, rig_mount))
         self.files += ["-f", override]
         return "/etc/ehs/scenario.pbtxt"
