@@ -49,8 +49,8 @@ FAULT_SEEN_TIMEOUT_S = 10    # safe state, health change after a fault
 RECOVER_TIMEOUT_S = 40       # restart policy + rejoin + a stats period
 REALTIME_END_TIMEOUT_S = 120  # the 20 s scenario, plus start-up
 POLL_S = 0.5
-RECOVERY_SCENARIO_S = 60     # plant time for fault + recovery + a tail to check
-REJOIN_TIMEOUT_S = 15
+RECOVERY_SCENARIO_S = 90     # plant time for fault + recovery + a tail to check
+REJOIN_TIMEOUT_S = 10
 TAIL_SAMPLES = 1000
 KILL_SCENARIO_S = 20
 # Busy shared host (load 7 on 2 cores): 100 requests in a row went missing
@@ -192,6 +192,7 @@ class Rig:
         self.project = t.name(name)
         self.files = ["-f", self.file]
         self.rig_file = rig
+        self.ids = {}
         scenario = "condition1_nominal.pbtxt"
         if duration_s is not None:
             scenario = self.longer_scenario(args, duration_s)
@@ -245,10 +246,13 @@ class Rig:
         return "t+%.1fs" % (time.monotonic() - self.t0)
 
     def cid(self, service):
-        out = self.dc("ps", "-q", service).stdout.split()
-        if not out:
-            raise h.Failure("no container for service %s" % service)
-        return out[-1]
+        """Container id (kept: docker restart and the restart policy keep it)."""
+        if service not in self.ids:
+            out = self.dc("ps", "-q", service).stdout.split()
+            if not out:
+                raise h.Failure("no container for service %s" % service)
+            self.ids[service] = out[-1]
+        return self.ids[service]
 
     def inspect(self, service, fmt):
         return h.run(["docker", "inspect", "--format", fmt, self.cid(service)],
