@@ -112,7 +112,13 @@ RigRunResult run_rig(const RigRunRequest& req) {
   const std::string plant_record = req.work_dir + "/plant.csv";
   const std::string controller_record = req.work_dir + "/controller.csv";
   write_text(scenario_file, req.scenario);
-  write_text(rig_file, req.rig);
+  config::RigConfig rig = req.rig;
+  if (!req.record_file.empty() && rig.clock() == config::RigConfig::LOCKSTEP) {
+    // Filter, supervisor and recorder hear sample 0 (idl/ehs_rig.proto).
+    constexpr std::uint32_t kSensorReadersWithRecorder = 3;
+    rig.mutable_timing()->set_min_sensor_readers(kSensorReadersWithRecorder);
+  }
+  write_text(rig_file, rig);
   std::remove(plant_record.c_str());
   std::remove(controller_record.c_str());
 

@@ -40,8 +40,14 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
       [&node](const msg::ValveCommand& m, std::int64_t now) { node.on_command(m, now); }, ev);
   report.state(msg::LIFECYCLE_ACTIVE, s.lockstep ? "lockstep" : "real time");
 
-  // run: start-up handshake on sample 0 (both clocks)
+  // run: start-up handshake on sample 0 (both clocks), once the readers the
+  // rig config asks for are matched (a recorder must not miss the start).
   const std::int64_t t_activate = wall_clock_ns();
+  const int min_readers = static_cast<int>(c.rig.timing().min_sensor_readers());
+  while (s.lockstep && sensor_out->matched_readers() < min_readers && !stop_requested() &&
+         wall_clock_ns() - t_activate <= s.startup_ns) {
+    std::this_thread::sleep_for(kLockstepPoll);
+  }
   node.start(wall_clock_ns());
   std::int64_t next_stats = t_activate + to_ns(c.rig.timing().stats_period_s());
   bool stopped = false;

@@ -36,8 +36,12 @@ void expect_png(const std::string& path, std::uint32_t width, std::uint32_t heig
 TEST(RecorderTable1, RecordDirHoldsEighteenRigRecordingsAndTheFigures) {
   const ts::ScopedDir tmp;
   const std::string dir = tmp.path + "/table1";
+  // Two rigs, a recorder each and the plots share two cores with whatever
+  // else runs: a start-up timeout with room for a slow start.
+  const std::string rig = tmp.path + "/rig.pbtxt";
+  ts::write_text(rig, "clock: LOCKSTEP\ntransport: SHARED_MEMORY\ntiming { startup_timeout_s: 60 }\n");
   const ts::Output out = ts::run({ts::bin("ehs-rig"), "table1", "--record-dir", dir, "--duration",
-                                  "2", "--domain", "213", "--parallel", "2"},
+                                  "2", "--rig", rig, "--domain", "213", "--parallel", "2"},
                                  tmp.path + "/table1.log", 600);
   ASSERT_EQ(out.exit_code, 0) << out.text;
   int recordings = 0;
