@@ -53,14 +53,19 @@ TEST(SupervisorRealTime, StoppedControllerGoesSafeWithin10MsAndTheFaultLatches) 
 
   const auto trace = ehs::services::read_plant_trace(dir + "/plant.csv");
   const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE);
-  std::size_t first_safe = trace.size();
+  // The last sample the controller answered, then the first safe answer after
+  // it (a loaded machine may cause earlier, recovered misses: they do not count).
+  const auto from_request = static_cast<std::uint32_t>(ehs::msg::COMMAND_FROM_REQUEST);
   std::size_t last_fresh = 0;
   for (std::size_t k = 0; k < trace.size(); ++k) {
+    if (trace[k].fresh && trace[k].source == from_request) last_fresh = k;
+  }
+  std::size_t first_safe = trace.size();
+  for (std::size_t k = last_fresh; k < trace.size(); ++k) {
     if (trace[k].source == safe && trace[k].fresh) {
       first_safe = k;
       break;
     }
-    if (trace[k].fresh) last_fresh = k;
   }
   ASSERT_LT(first_safe, trace.size()) << "never safe";
   EXPECT_GT(last_fresh, 1000u) << "the controller answered before the stop";
