@@ -52,7 +52,7 @@ POLL_S = 0.5
 RECOVERY_SCENARIO_S = 90     # plant time for fault + recovery + a tail to check
 REJOIN_TIMEOUT_S = 10
 TAIL_SAMPLES = 1000
-KILL_SCENARIO_S = 20
+KILL_SCENARIO_S = 40
 # Busy shared host (load 7 on 2 cores): 100 requests in a row went missing
 # with every process alive; at 1000 the 0.5 s liveliness lease of the
 # container rig file is what catches a dead or cut-off controller.
@@ -413,11 +413,11 @@ def test_kill_controller(args):
         if "controller" not in safe_state_line(rig) and "request" not in safe_state_line(rig):
             raise h.Failure("safe state reason does not name the controller: %s"
                             % safe_state_line(rig))
-        rig.wait("supervisor unhealthy (no requests)",
-                 lambda: rig.health("supervisor") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
         if rig.status("plant")[0] != "running" or rig.health("plant") != "healthy":
             raise h.Failure("plant not running and healthy after the kill: %s %s"
                             % (rig.status("plant"), rig.health("plant")))
+        rig.wait("supervisor unhealthy (no requests)",
+                 lambda: rig.health("supervisor") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
         plant = finish_and_read(rig)
         tail = plant[-100:]
         if any(int(r["source"]) != SOURCE_SAFE or float(r["u"]) != 0.0 for r in tail):
