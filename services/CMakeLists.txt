@@ -87,6 +87,5 @@ target_link_libraries(ehs-recorder PRIVATE ehs_rig_recorder ehs_rig_dds ehs_warn
 target_compile_definitions(ehs-recorder PRIVATE EHS_VERSION="${PROJECT_VERSION}")
 install(TARGETS ehs-recorder RUNTIME DESTINATION bin)
 # ehs-rig records through ehs-recorder and draws the table1 figures.
-target_sources(ehs_rig_launcher PRIVATE launcher/table1_figures.cpp)
 target_link_libraries(ehs_rig_launcher PUBLIC ehs_report_core)
 add_dependencies(ehs-rig ehs-recorder)

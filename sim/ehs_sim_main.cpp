@@ -23,7 +23,7 @@
 #include "plant_sim/open_loop.h"
 #include "recording/record_writer.h"
 #include "recording/recording.h"
-#include "recording/report/figures.h"
+#include "recording/report/table1_figures.h"
 #include "recording/sim_recorder.h"
 #include "sim/closed_loop.h"
 #include "sim/table1.h"
@@ -64,27 +64,6 @@ class RunRecording {
   ehs::recording::RecordWriter writer_;
   ehs::recording::SimRecorder recorder_;
 };
-
-// Recordings of Table 1 and its figures: one comparison of PID, DRC and NARC
-// per condition and noise case, and the full figure set of each NARC run.
-void write_table1_figures(const std::vector<ehs::sim::Table1Case>& cases,
-                          const std::vector<std::string>& files, const std::string& dir) {
-  namespace report = ehs::recording::report;
-  const report::PlotScript plot = report::default_plot_script();
-  for (const bool noisy : {false, true}) {
-    for (int condition = 1; condition <= 3; ++condition) {
-      std::vector<ehs::recording::Recording> runs;
-      std::string stem;
-      for (std::size_t i = 0; i < cases.size(); ++i) {
-        if (cases[i].noisy != noisy || cases[i].condition != condition) continue;
-        runs.push_back(ehs::recording::read_recording(files[i]));
-        stem = cases[i].scenario.name() + (noisy ? "_noise" : "");
-        if (cases[i].law == "narc") report::plot_recording(plot, runs.back(), dir + "/" + stem + "_narc", {});
-      }
-      report::plot_comparison(plot, runs, {}, dir + "/" + stem + "_compare.png", {});
-    }
-  }
-}
 
 void print_metrics(const ehs::sim::RunResult& r) {
   const auto& m = r.metrics;
@@ -147,10 +126,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> files;
       if (!record_dir.empty()) {
         std::filesystem::create_directories(record_dir);
-        for (const auto& c : cases) {
-          files.push_back(record_dir + "/" + c.scenario.name() + "_" + c.law +
-                          (c.noisy ? "_noise" : "") + ".ehsrec");
-        }
+        files = ehs::recording::report::table1_recording_files(cases, record_dir);
       }
       const auto info = run_info(gains);
       const auto entries = ehs::sim::run_table1(
@@ -166,7 +142,9 @@ int main(int argc, char** argv) {
             return metrics;
           },
           threads);
-      if (!record_dir.empty()) write_table1_figures(cases, files, record_dir);
+      if (!record_dir.empty()) {
+        ehs::recording::report::write_table1_figures(cases, files, record_dir);
+      }
       if (json) {
         ehs::sim::print_table1_json(std::cout, entries);
       } else {

@@ -4,6 +4,7 @@ add_library(ehs_report_core STATIC
   csv_export.cpp
   event_log.cpp
   figures.cpp
+  table1_figures.cpp
   plot_data.cpp
   plot_runner.cpp
   recording_metrics.cpp

@@ -30,7 +30,7 @@
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
 #include "services/launcher/rig_runner.h"
-#include "services/launcher/table1_figures.h"
+#include "recording/report/table1_figures.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
 #include "sim/table1.h"
@@ -190,7 +190,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> files;
       if (!record_dir.empty()) {
         std::filesystem::create_directories(record_dir);
-        files = svc::table1_recording_files(cases, record_dir);
+        files = ehs::recording::report::table1_recording_files(cases, record_dir);
       }
       std::atomic<unsigned> next_domain{0};
       const unsigned base = rig.domain_id();
@@ -215,7 +215,7 @@ int main(int argc, char** argv) {
             return r.metrics;
           },
           parallel);
-      if (!record_dir.empty()) svc::write_table1_figures(cases, files, record_dir);
+      if (!record_dir.empty()) ehs::recording::report::write_table1_figures(cases, files, record_dir);
       if (json) {
         ehs::sim::print_table1_json(std::cout, entries);
       } else {

@@ -1,9 +1,9 @@
-#include "services/launcher/table1_figures.h"
+#include "recording/report/table1_figures.h"
 
 #include "recording/recording.h"
 #include "recording/report/figures.h"
 
-namespace ehs::services {
+namespace ehs::recording::report {
 
 std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
                                                 const std::string& dir) {
@@ -18,23 +18,22 @@ std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Cas
 
 void write_table1_figures(const std::vector<sim::Table1Case>& cases,
                           const std::vector<std::string>& files, const std::string& dir) {
-  namespace report = recording::report;
-  const report::PlotScript plot = report::default_plot_script();
+  const PlotScript plot = default_plot_script();
   for (const bool noisy : {false, true}) {
     for (int condition = 1; condition <= 3; ++condition) {
-      std::vector<recording::Recording> runs;
+      std::vector<Recording> runs;
       std::string stem;
       for (std::size_t i = 0; i < cases.size(); ++i) {
         if (cases[i].noisy != noisy || cases[i].condition != condition) continue;
-        runs.push_back(recording::read_recording(files[i]));
+        runs.push_back(read_recording(files[i]));
         stem = cases[i].scenario.name() + (noisy ? "_noise" : "");
         if (cases[i].law == "narc") {
-          report::plot_recording(plot, runs.back(), dir + "/" + stem + "_narc", {});
+          plot_recording(plot, runs.back(), dir + "/" + stem + "_narc", {});
         }
       }
-      if (!runs.empty()) report::plot_comparison(plot, runs, {}, dir + "/" + stem + "_compare.png", {});
+      if (!runs.empty()) plot_comparison(plot, runs, {}, dir + "/" + stem + "_compare.png", {});
     }
   }
 }
 
-}  // namespace ehs::services
+}  // namespace ehs::recording::report

@@ -1,14 +1,14 @@
 #pragma once
-// The recordings and figures of `ehs-rig table1 --record-dir DIR`, named and
-// grouped as `ehs-sim table1 --record-dir` names them, so the two directories
-// can be compared file by file. Drawing is recording/report/figures.h's.
+// The recordings and figures of `ehs-sim table1 --record-dir DIR` and
+// `ehs-rig table1 --record-dir DIR`, named and grouped the same way so the two
+// directories can be compared file by file. Drawing is figures.h's.
 
 #include <string>
 #include <vector>
 
 #include "sim/table1.h"
 
-namespace ehs::services {
+namespace ehs::recording::report {
 
 // DIR/<scenario>_<law>[_noise].ehsrec for every case, in case order.
 std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
@@ -20,4 +20,4 @@ std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Cas
 void write_table1_figures(const std::vector<sim::Table1Case>& cases,
                           const std::vector<std::string>& files, const std::string& dir);
 
-}  // namespace ehs::services
+}  // namespace ehs::recording::report
