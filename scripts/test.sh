@@ -1,12 +1,29 @@
 #!/usr/bin/env bash
 # The whole test suite: sets up what is missing, builds with warnings as
-# errors, runs every ctest suite (unit, multi-process integration, and the
-# containerised tests when a Docker engine is reachable; they print why when
-# they skip).
-set -euo pipefail
+# errors, then runs every ctest suite in three phases:
+#   1. unit tests (and anything unlabelled), two at a time;
+#   2. multi-process integration tests over Fast DDS, one at a time, because
+#      their deadlines and liveliness leases are real time and a parallel
+#      compile or test would make them measure the machine, not the rig;
+#   3. containerised tests, when a Docker engine is reachable (they print
+#      "SKIPPED: <why>" otherwise), one at a time.
+# Every phase runs even if an earlier one failed; the exit code is non-zero if
+# any failed. Extra arguments go to every ctest call (e.g. -R NAME).
+set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${EHS_BUILD_DIR:-$root/build}"
-bash "$root/scripts/setup.sh"
-bash "$root/scripts/build.sh" -DEHS_WERROR=ON
-cd "$build"
-ctest --output-on-failure -j "${EHS_TEST_JOBS:-2}" --timeout 900 "$@"
+bash "$root/scripts/setup.sh" || exit 1
+bash "$root/scripts/build.sh" -DEHS_WERROR=ON || exit 1
+cd "$build" || exit 1
+
+status=0
+phase() {
+  echo "== $1"
+  shift
+  ctest --output-on-failure --timeout 2400 "$@" || status=1
+}
+phase "unit tests" -LE "integration|container" -j "${EHS_TEST_JOBS:-2}" "$@"
+phase "multi-process integration tests" -L integration "$@"
+phase "containerised tests" -L container "$@"
+[ $status -eq 0 ] && echo "== all test phases passed" || echo "== some tests FAILED (see above)"
+exit $status
