@@ -25,5 +25,4 @@ phase() {
 phase "unit tests" -LE "integration|container" -j "${EHS_TEST_JOBS:-2}" "$@"
 phase "multi-process integration tests" -L integration "$@"
 phase "containerised tests" -L container "$@"
-[ $status -eq 0 ] && echo "== all test phases passed" || echo "== some tests FAILED (see above)"
 exit $status
