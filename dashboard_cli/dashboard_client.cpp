@@ -15,6 +15,10 @@ namespace topics = services::topics;
 using services::TopicKind;
 
 constexpr std::chrono::milliseconds kWaitStep{5};
+// The durable status history has drained when no status arrived for this long
+// (shorter than the supervisor's 100 ms status period), or after the maximum.
+constexpr std::chrono::milliseconds kHistoryQuiet{40};
+constexpr std::chrono::milliseconds kHistoryDrainMax{400};
 
 }  // namespace
 
@@ -28,6 +32,7 @@ DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string
       [this](const msg::SupervisorStatus& m, std::int64_t) {
         std::lock_guard<std::mutex> lock(mu_);
         // The durable history arrives oldest first; keep the newest.
+        ++status_samples_;
         if (!snap_.status || m.publish_time_ns() >= snap_.status->publish_time_ns()) snap_.status = m;
       });
   acks_ = dds_->subscribe<msg::ModeAck>(
@@ -75,11 +80,26 @@ bool DashboardClient::wait_for_supervisor(std::chrono::milliseconds timeout) {
   while (true) {
     {
       std::lock_guard<std::mutex> lock(mu_);
-      if (snap_.status) return true;
+      if (snap_.status) break;
     }
     if (std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(kWaitStep);
   }
+  // A late joiner receives the durable history (several statuses) one sample
+  // at a time: wait until it has drained, so the newest status is the one shown.
+  const auto drain_deadline = std::chrono::steady_clock::now() + kHistoryDrainMax;
+  std::uint64_t seen = 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    seen = status_samples_;
+  }
+  while (std::chrono::steady_clock::now() < drain_deadline) {
+    std::this_thread::sleep_for(kHistoryQuiet);
+    std::lock_guard<std::mutex> lock(mu_);
+    if (status_samples_ == seen) break;
+    seen = status_samples_;
+  }
+  return true;
 }
 
 Snapshot DashboardClient::snapshot() const {

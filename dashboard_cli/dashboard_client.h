@@ -34,6 +34,7 @@ class DashboardClient {
 
  private:
   mutable std::mutex mu_;
+  std::uint64_t status_samples_ = 0;  // statuses received, guarded by mu_
   Snapshot snap_;
   std::optional<msg::ModeAck> ack_;
   std::uint64_t awaited_id_ = 0;
