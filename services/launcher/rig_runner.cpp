@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <sstream>
+#include <iostream>
 #include <thread>
 
 #include <google/protobuf/text_format.h>
@@ -29,6 +30,10 @@ namespace {
 
 constexpr std::chrono::milliseconds kMonitorPoll{5};
 constexpr std::chrono::milliseconds kStopGrace{5000};
+// The recorder closes its file and tears down one reader per rig topic; give it
+// longer, and if it still hangs, kill it and keep the run: its file reads back
+// to its last complete record (docs/recording.md), so the run's result stands.
+constexpr std::chrono::milliseconds kRecorderStopGrace{15000};
 constexpr std::chrono::milliseconds kFinalReportWait{300};
 constexpr double kTimeoutMarginS = 30.0;
 constexpr std::size_t kLogTailLines = 8;
@@ -305,12 +310,18 @@ RigRunResult run_rig(const RigRunRequest& req) {
     if (c == &plant) continue;
     // Reliable final reports reach the recorder within the writers' own
     // acknowledgement wait; give them that before stopping it.
-    if (c->name() == kRecorder) std::this_thread::sleep_for(kFinalReportWait);
-    c->stop(kStopGrace);
+    const bool recorder = c->name() == kRecorder;
+    if (recorder) std::this_thread::sleep_for(kFinalReportWait);
+    c->stop(recorder ? kRecorderStopGrace : kStopGrace);
     const bool server = c->name() == kDiscoveryServer;
     const bool clean = c->exited_ok() || (server && WIFSIGNALED(c->status()) &&
                                           WTERMSIG(c->status()) == SIGTERM);
-    if (!clean) unclean += " " + c->name() + " " + c->describe() + ";";
+    if (!clean && recorder) {
+      std::cerr << "ehs-rig: warning: " << kRecorder << " did not stop cleanly ("
+                << c->describe() << "); its recording reads back to its last complete record\n";
+    } else if (!clean) {
+      unclean += " " + c->name() + " " + c->describe() + ";";
+    }
   }
   if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
   std::this_thread::sleep_for(kFinalReportWait);
