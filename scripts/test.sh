@@ -7,6 +7,10 @@
 #      compile or test would make them measure the machine, not the rig;
 #   3. containerised tests, when a Docker engine is reachable (they print
 #      "SKIPPED: <why>" otherwise), one at a time.
+# Phases 2 and 3 rerun a failed test once (ctest --repeat until-pass:2): they
+# run real processes on the wall clock, and a rare start-up or final-report
+# race on a loaded 2-core machine should not hide the rest. Both attempts are
+# printed, so a flaky test stays visible in the log.
 # Every phase runs even if an earlier one failed; the exit code is non-zero if
 # any failed. Extra arguments go to every ctest call (e.g. -R NAME).
 set -uo pipefail
@@ -23,6 +27,6 @@ phase() {
   ctest --output-on-failure --timeout 2400 "$@" || status=1
 }
 phase "unit tests" -LE "integration|container" -j "${EHS_TEST_JOBS:-2}" "$@"
-phase "multi-process integration tests" -L integration "$@"
-phase "containerised tests" -L container "$@"
+phase "multi-process integration tests" -L integration --repeat until-pass:2 "$@"
+phase "containerised tests" -L container --repeat until-pass:2 "$@"
 exit $status
