@@ -169,7 +169,9 @@ TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {
 // fault latches and stays latched after SIGCONT.
 TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatches) {
   const ts::ScopedDir tmp;
-  Services rig(tmp.path, "201", "clock: LOCKSTEP\n", 4.0, "narc");
+  // 20 s of plant time: lockstep runs at ~5000 samples/s, so the stop lands
+  // mid-run even when `ehsctl status` takes a few hundred milliseconds.
+  Services rig(tmp.path, "201", "clock: LOCKSTEP\n", 20.0, "narc");
   Ctl ctl{tmp.path, "201", rig.rig};
   ASSERT_EQ(ctl({"status"}).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
