@@ -30,6 +30,8 @@ bool guard_holds(Guard guard, const MachineInputs& in, const ModeCommand* cmd) {
       const auto& laws = laws_of(in);
       return cmd != nullptr && std::find(laws.begin(), laws.end(), cmd->law) != laws.end();
     }
+    case Guard::kSeenFromStart: return !in.joined_running_loop;
+    case Guard::kJoinedRunningLoop: return in.joined_running_loop;
   }
   return false;
 }
@@ -43,7 +45,7 @@ struct Match {
 // The rows of each (mode, event), in table order, as a linked list built at
 // compile time: find_row visits only those rows, in the order a full scan
 // of kTransitions would, so the first match is the same row.
-constexpr std::size_t kEventCount = static_cast<std::size_t>(Event::kForceRun) + 1;
+constexpr std::size_t kEventCount = static_cast<std::size_t>(Event::kAutoRun) + 1;
 constexpr std::uint8_t kNoRow = 0xff;
 static_assert(kTransitions.size() < kNoRow, "row indices must fit in std::uint8_t");
 
@@ -108,6 +110,9 @@ std::string event_text(Event event, const MachineInputs& in, const ModeCommand* 
     case Event::kReset: return "reset" + by(cmd);
     case Event::kSwitchLaw: return "switched to " + (cmd ? cmd->law : std::string()) + by(cmd);
     case Event::kForceRun: return "forced running with " + forced_law;
+    case Event::kAutoRun:
+      return in.joined_running_loop ? std::string("joined a running loop")
+                                    : "auto-run with " + forced_law + " from the start of the run";
   }
   return "?";
 }
@@ -134,12 +139,13 @@ std::string apply(MachineState& s, MachineEffects& out, std::size_t index, Event
       ack_text = "nothing to do: already " + std::string(to_string(s.mode));
       break;
     case Action::kValveNull:
-      s.mode_reason = what;
+      // A late joiner is told what to do: nothing moves until an operator acts.
+      s.mode_reason = event == Event::kAutoRun ? what + "; arm and start with ehsctl" : what;
       ack_text = row.to == Mode::kArmed ? "armed; start when the controller publishes requests"
                                         : "stopped: valve null";
       break;
     case Action::kPassRequests:
-      if (event == Event::kForceRun) s.active_law = forced_law;
+      if (event == Event::kForceRun || event == Event::kAutoRun) s.active_law = forced_law;
       s.mode_reason = what;
       out.started_running = true;
       ack_text = "running with " + s.active_law;
@@ -280,6 +286,21 @@ MachineStep force_run(const MachineState& state, const std::string& law, double 
   MachineStep out;
   out.next = state;
   apply(out.next, out, *m.index, Event::kForceRun, in, nullptr, law);
+  return out;
+}
+
+MachineStep auto_run(const MachineState& state, const std::string& law, const RunJoin& join) {
+  MachineInputs in;
+  in.t = join.first_sample_t;
+  in.joined_running_loop = !join.from_start();
+  const Match m = find_row(state.mode, Event::kAutoRun, in, nullptr);
+  if (!m.index) {
+    throw std::logic_error("auto_run: only possible from INIT (mode is " +
+                           std::string(to_string(state.mode)) + ")");
+  }
+  MachineStep out;
+  out.next = state;
+  apply(out.next, out, *m.index, Event::kAutoRun, in, nullptr, law);
   return out;
 }
 

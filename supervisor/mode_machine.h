@@ -16,6 +16,7 @@
 #include "supervisor/fault_record.h"
 #include "supervisor/mode.h"
 #include "supervisor/mode_command.h"
+#include "supervisor/run_join.h"
 #include "supervisor/transition_table.h"
 
 namespace ehs::supervisor {
@@ -40,6 +41,8 @@ struct MachineInputs {
   std::optional<ModeCommand> command;
   // Laws a switch may name; nullptr means built_in_laws().
   const std::vector<std::string>* known_laws = nullptr;
+  // kAutoRun only: the first sensor sample was past the join window (RunJoin).
+  bool joined_running_loop = false;
 };
 
 // What a step did besides changing the state.
@@ -68,5 +71,11 @@ MachineEffects advance(MachineState& state, const MachineInputs& in);
 // The kForceRun row (INIT -> RUNNING with `law`) for the in-process simulator.
 // Throws std::logic_error when the table has no such row from state.mode.
 MachineStep force_run(const MachineState& state, const std::string& law, double t);
+
+// The kAutoRun rows, at t = join.first_sample_t: INIT -> RUNNING with `law`
+// when join.from_start(), else INIT -> STANDBY with the valve null and the
+// mode_reason "joined a running loop at t=12.345 s; arm and start with ehsctl".
+// Throws std::logic_error when the table has no such row from state.mode.
+MachineStep auto_run(const MachineState& state, const std::string& law, const RunJoin& join);
 
 }  // namespace ehs::supervisor

@@ -58,6 +58,20 @@ void Supervisor::force_running(std::string law) {
   misses_.reset();
 }
 
+Mode Supervisor::auto_run(std::string law, const RunJoin& join) {
+  if (std::find(laws_.begin(), laws_.end(), law) == laws_.end()) {
+    throw std::invalid_argument("auto_run: unknown law '" + law + "'");
+  }
+  if (!std::isfinite(join.first_sample_t) || !std::isfinite(join.join_window_s)) {
+    throw std::invalid_argument("auto_run: first sample time or join window is not finite");
+  }
+  MachineStep ms = ehs::supervisor::auto_run(state_, law, join);
+  state_ = std::move(ms.next);
+  out_text_stale_ = true;
+  if (ms.started_running) misses_.reset();
+  return state_.mode;
+}
+
 std::string Supervisor::requests_detail(double now) const {
   std::string s = "no valid valve request within " +
                   std::to_string(static_cast<long long>(std::lround(requests_.max_age_s() * 1e6))) +

@@ -59,6 +59,14 @@ class Supervisor {
   // std::logic_error when not in INIT.
   void force_running(std::string law);
 
+  // For the service's auto-run (RigConfig.supervisor_auto_run): INIT ->
+  // RUNNING with `law` when the supervisor saw the run from its start
+  // (join.from_start()), else INIT -> STANDBY, valve null until arm and start
+  // (mode_machine.h, auto_run). Returns the mode after it. Throws
+  // std::invalid_argument for an unknown law or a non-finite join time, and
+  // std::logic_error when not in INIT.
+  Mode auto_run(std::string law, const RunJoin& join);
+
   Mode mode() const { return state_.mode; }
   const MachineState& state() const { return state_; }
   const SupervisorCounters& counters() const { return out_.counters; }

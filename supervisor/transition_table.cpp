@@ -19,6 +19,7 @@ std::string_view to_string(Event event) {
     case Event::kReset: return "`reset`";
     case Event::kSwitchLaw: return "`switch LAW`";
     case Event::kForceRun: return "force_running(LAW)";
+    case Event::kAutoRun: return "auto_run(LAW)";
   }
   return "?";
 }
@@ -30,6 +31,8 @@ std::string_view to_string(Guard guard) {
     case Guard::kMeasurementInvalid: return "no valid measurement";
     case Guard::kRequestsFresh: return "controller alive, fresh valid request";
     case Guard::kKnownLaw: return "LAW is a known law";
+    case Guard::kSeenFromStart: return "first sample within the join window";
+    case Guard::kJoinedRunningLoop: return "first sample past the join window";
   }
   return "?";
 }

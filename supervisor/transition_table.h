@@ -37,6 +37,9 @@ enum class Event : std::uint8_t {
   kSwitchLaw,
   // Supervisor::force_running(): the in-process simulator starts without commands.
   kForceRun,
+  // Supervisor::auto_run(): the service's auto-run on its first valve request
+  // (RigConfig.supervisor_auto_run), only for a run it saw from its start.
+  kAutoRun,
 };
 
 enum class Guard : std::uint8_t {
@@ -45,6 +48,8 @@ enum class Guard : std::uint8_t {
   kMeasurementInvalid,  // none
   kRequestsFresh,       // controller alive and a valid request no older than max_age_s
   kKnownLaw,            // the law named by the command is in SupervisorConfig.law
+  kSeenFromStart,       // the first sensor sample is within the join window of t = 0 (RunJoin)
+  kJoinedRunningLoop,   // the first sensor sample is past it: the loop ran before this supervisor
 };
 
 enum class Action : std::uint8_t {
@@ -67,9 +72,11 @@ struct Transition {
 };
 
 // clang-format off
-inline constexpr std::array<Transition, 38> kTransitions = {{
+inline constexpr std::array<Transition, 40> kTransitions = {{
   {Mode::kInit,    Event::kMeasurementValid,    Guard::kNone,               Mode::kStandby, Action::kValveNull},
   {Mode::kInit,    Event::kForceRun,            Guard::kNone,               Mode::kRunning, Action::kPassRequests},
+  {Mode::kInit,    Event::kAutoRun,             Guard::kSeenFromStart,      Mode::kRunning, Action::kPassRequests},
+  {Mode::kInit,    Event::kAutoRun,             Guard::kJoinedRunningLoop,  Mode::kStandby, Action::kValveNull},
   {Mode::kInit,    Event::kStop,                Guard::kNone,               Mode::kInit,    Action::kNone},
   {Mode::kInit,    Event::kEstop,               Guard::kNone,               Mode::kEstop,   Action::kLatchEstop},
   {Mode::kInit,    Event::kSwitchLaw,           Guard::kKnownLaw,           Mode::kInit,    Action::kRecordLaw},

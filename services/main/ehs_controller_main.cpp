@@ -83,6 +83,9 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   auto in = dds.subscribe<msg::FilteredState>(
       topics::kFilteredState, TopicKind::kLoop,
       [&node](const msg::FilteredState& m, std::int64_t now) { node.on_filtered(m, now); }, ev);
+  CutOffWatch cut_off(c.rig.timing(), kName);
+  cut_off.input(*in);
+  cut_off.output(*out);
   report.state(msg::LIFECYCLE_ACTIVE, "law " + o.law);
 
   const std::int64_t t_activate = wall_clock_ns();
@@ -95,6 +98,7 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
       timed_out = true;
       return false;
     }
+    if (!cut_off.ok(now)) return false;
     if (now >= next_stats) {
       report.stats(node.stats(now, false));
       next_stats = now + stats_ns;
@@ -114,6 +118,10 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   }
   log_line(kName, describe(st));
   if (!o.trace_out.empty()) write_controller_trace(o.trace_out, node.take_trace());
+  if (!cut_off.what().empty()) {
+    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
+    return kExitCutOff;
+  }
   report.state(msg::LIFECYCLE_INACTIVE, "stopped");
   return kExitOk;
 }

@@ -31,6 +31,9 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   auto in = dds.subscribe<msg::SensorSample>(
       topics::kSensorSample, TopicKind::kLoop,
       [&node](const msg::SensorSample& m, std::int64_t now) { node.on_sensor(m, now); }, ev);
+  CutOffWatch cut_off(c.rig.timing(), kName);
+  cut_off.input(*in);
+  cut_off.output(*out);
   report.state(msg::LIFECYCLE_ACTIVE, "");
 
   const std::int64_t t_activate = wall_clock_ns();
@@ -43,6 +46,7 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
       timed_out = true;
       return false;
     }
+    if (!cut_off.ok(now)) return false;
     if (now >= next_stats) {
       report.stats(node.stats(now, false));
       next_stats = now + stats_ns;
@@ -60,6 +64,10 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
     return kExitStartupTimeout;
   }
   log_line(kName, describe(st));
+  if (!cut_off.what().empty()) {
+    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
+    return kExitCutOff;
+  }
   report.state(msg::LIFECYCLE_INACTIVE, "stopped");
   return kExitOk;
 }

@@ -33,7 +33,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   SupervisorNode node(c.scenario, c.settings, *commands, *status,
                       c.rig.supervisor_auto_run() ? SupervisorStart::kAutoRun
                                                   : SupervisorStart::kOperated,
-                      acks.get());
+                      acks.get(), c.rig.timing().auto_run_join_window_s());
   ReaderEvents req_ev;
   req_ev.on_liveliness = [&node](bool a, std::int64_t now) { node.on_request_liveliness(a, now); };
   req_ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
@@ -48,6 +48,10 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   auto mode_commands = dds.subscribe<msg::ModeCommand>(
       topics::kModeCommand, TopicKind::kCommand,
       [&node](const msg::ModeCommand& m, std::int64_t now) { node.on_command(m, now); });
+  CutOffWatch cut_off(c.rig.timing(), kName);
+  cut_off.input(*sensors);
+  cut_off.input(*requests);
+  cut_off.output(*commands);
   node.publish_status(wall_clock_ns());
   report.state(msg::LIFECYCLE_ACTIVE, "");
 
@@ -64,12 +68,18 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
       timed_out = true;
       return false;
     }
+    if (!cut_off.ok(now)) return false;
     node.poll(now);
     const bool safe = node.safe_state();
     const supervisor::Mode mode = node.mode();
     if (safe && (!was_safe || mode != logged_mode)) {
       log_line(kName, "safe state: " + node.fault_reason() + " [" +
                           std::string(supervisor::to_string(mode)) + "]");
+    } else if (!safe && mode != logged_mode) {
+      // Not a safe state: say what the operator may have to do (e.g. a
+      // supervisor that joined a running loop waits in STANDBY for arm, start).
+      log_line(kName, "mode " + std::string(supervisor::to_string(mode)) + ": " +
+                          node.mode_reason());
     }
     was_safe = safe;
     logged_mode = mode;
@@ -102,6 +112,10 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
     return kExitStartupTimeout;
   }
   log_line(kName, describe(rs));
+  if (!cut_off.what().empty()) {
+    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
+    return kExitCutOff;
+  }
   report.state(msg::LIFECYCLE_INACTIVE, node.fault_reason());
   return kExitOk;
 }

@@ -35,13 +35,14 @@ std::string clip(const std::string& s, std::size_t n) { return s.size() <= n ? s
 SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSettings& settings,
                                Publisher<msg::ValveCommand>& commands,
                                Publisher<msg::SupervisorStatus>& status, SupervisorStart start,
-                               Publisher<msg::ModeAck>* acks)
+                               Publisher<msg::ModeAck>* acks, double auto_run_join_window_s)
     : settings_(settings),
       start_(start),
       commands_(commands),
       status_(status),
       acks_(acks),
       sup_(scenario.supervisor(), scenario.controller().current_limit_ma()),
+      join_window_s_(auto_run_join_window_s),
       requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns),
       sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {
   if (const auto id = law_id(sup_.state().active_law)) request_law_ = *id;
@@ -76,8 +77,10 @@ const supervisor::SupervisorOutput& SupervisorNode::step(
                        ? static_cast<msg::ControlLawId>(request->law())
                        : request_law_;
     const std::string law(law_name(request_law_));
-    if (start_ == SupervisorStart::kAutoRun) {
-      sup_.force_running(law);  // as ehs-sim: RUNNING with the controller's law
+    if (!operated_locked()) {
+      // As ehs-sim: RUNNING with the controller's law. A late first sample
+      // already went to STANDBY in on_sensor, so this run was seen from its start.
+      sup_.auto_run(law, supervisor::RunJoin{first_sample_t_.value_or(in.t), join_window_s_});
     } else if (!in.command && law != sup_.state().active_law) {
       // Operated: the law the controller runs is the active one (not acknowledged).
       in.command = supervisor::ModeCommand{0, supervisor::CommandKind::kSwitchLaw, law};
@@ -201,8 +204,18 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) 
     publish_command(make_command(0.0, 0.0, msg::COMMAND_SAFE_STATE, answer_stamp(m.stamp(), now_ns)));
     return;
   }
-  const bool may_step = started_ || start_ == SupervisorStart::kOperated;
-  if (!may_step) return;  // auto-run waits for the first request (start-up, late joiners)
+  if (!first_sample_t_) {
+    first_sample_t_ = m.stamp().sample_time_s();
+    const supervisor::RunJoin join{*first_sample_t_, join_window_s_};
+    if (start_ == SupervisorStart::kAutoRun && !join.from_start()) {
+      // Joined a running loop: STANDBY now (the library's row), never auto-run.
+      sup_.auto_run(std::string(law_name(request_law_)), join);
+      joined_late_ = true;
+      publish_status_locked(now_ns);
+    }
+  }
+  const bool may_step = started_ || operated_locked();
+  if (!may_step) return;  // auto-run from the start waits for the first request
   if (!settings_.lockstep && previous &&
       (!stepped_seq_ || *stepped_seq_ < previous->stamp().seq())) {
     // Real time: the previous sample got no usable request. Its step is a
@@ -250,7 +263,7 @@ void SupervisorNode::on_command(const msg::ModeCommand& m, std::int64_t now_ns) 
 void SupervisorNode::controller_lost(const std::string& verdict, std::int64_t now_ns) {
   controller_alive_ = false;
   controller_verdict_ = verdict;
-  const bool may_step = started_ || start_ == SupervisorStart::kOperated;
+  const bool may_step = started_ || operated_locked();
   if (stopped_ || !may_step || !newest_sensor_) return;
   if (!stepped_seq_ || *stepped_seq_ < newest_sensor_->stamp().seq()) {
     // The pending sample is answered now, with the controller lost.
@@ -289,10 +302,10 @@ void SupervisorNode::poll(std::int64_t now_ns) {
                         supervisor::time_text(newest_sensor_->stamp().sample_time_s()),
                     now_ns);
   }
-  const bool may_step = started_ || start_ == SupervisorStart::kOperated;
+  const bool may_step = started_ || operated_locked();
   if (queued_.empty() || now_ns - last_step_wall_ns_ <= kIdleCommandWaitNs || !newest_sensor_ ||
       !may_step) {
-    return;  // auto-run: commands wait for the first request (force_running needs INIT)
+    return;  // auto-run: commands wait for the first request (auto_run needs INIT)
   }
   if (!stepped_seq_ || *stepped_seq_ < newest_sensor_->stamp().seq()) {
     // The pending sample is stepped without its request, and answered.
@@ -395,6 +408,11 @@ std::string SupervisorNode::fault_reason() const {
 supervisor::Mode SupervisorNode::mode() const {
   std::lock_guard<std::mutex> lock(mu_);
   return sup_.mode();
+}
+
+std::string SupervisorNode::mode_reason() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stopped_ ? stop_reason_ : sup_.state().mode_reason;
 }
 
 bool SupervisorNode::received_any() const {

@@ -18,9 +18,15 @@
 //     lockstep_stall_timeout_s): the pending sample is stepped at once with
 //     controller_alive = false and from then on every sensor sample is
 //     stepped on arrival, so a lockstep rig keeps moving with the valve safe.
-// Auto-run (RigConfig.supervisor_auto_run): force_running(law of the first
-// request) before its step, as ehs-sim. Otherwise INIT -> STANDBY and the
-// operator's commands; the first request's law is recorded as the active one.
+// Auto-run (RigConfig.supervisor_auto_run): Supervisor::auto_run(law of the
+// first request) before its step, RUNNING as ehs-sim, when this supervisor
+// saw the run from its start (its first sensor sample within
+// RigTiming.auto_run_join_window_s of t = 0, supervisor/run_join.h). A
+// supervisor whose first sample is later (restarted, started into a running
+// rig) goes INIT -> STANDBY on that sample ("joined a running loop at t=...;
+// arm and start with ehsctl") and is operated from then on. Operated: INIT ->
+// STANDBY and the operator's commands; the first request's law is recorded as
+// the active one.
 // Mode commands are queued and each is handled by the next step (or by
 // poll() when no sample has been stepped for kIdleCommandWait).
 
@@ -47,7 +53,8 @@ class SupervisorNode {
   SupervisorNode(const config::Scenario& scenario, const LoopSettings& settings,
                  Publisher<msg::ValveCommand>& commands, Publisher<msg::SupervisorStatus>& status,
                  SupervisorStart start = SupervisorStart::kAutoRun,
-                 Publisher<msg::ModeAck>* acks = nullptr);
+                 Publisher<msg::ModeAck>* acks = nullptr,
+                 double auto_run_join_window_s = config::RigTiming().auto_run_join_window_s());
 
   void on_request(const msg::ValveRequest& m, std::int64_t now_ns);
   void on_sensor(const msg::SensorSample& m, std::int64_t now_ns);
@@ -68,6 +75,8 @@ class SupervisorNode {
   // the valve is safe while RUNNING; empty otherwise.
   std::string fault_reason() const;
   supervisor::Mode mode() const;
+  // Why the current mode was entered (the status's mode_reason).
+  std::string mode_reason() const;
   bool received_any() const;
   msg::TimingStats request_stats(std::int64_t now_ns, bool final_report) const;
   msg::TimingStats sensor_stats(std::int64_t now_ns, bool final_report) const;
@@ -92,6 +101,9 @@ class SupervisorNode {
   void publish_command(const msg::ValveCommand& c);
   void publish_status_locked(std::int64_t now_ns);
   bool safe_locked() const;
+  // Operator commands drive it: operated from the start, or an auto-run
+  // supervisor that joined a running loop.
+  bool operated_locked() const { return start_ == SupervisorStart::kOperated || joined_late_; }
   std::string fault_reason_locked() const;
 
   const LoopSettings settings_;
@@ -102,7 +114,10 @@ class SupervisorNode {
 
   mutable std::mutex mu_;
   supervisor::Supervisor sup_;
-  bool started_ = false;         // auto-run: forced RUNNING (operated: the first request's law taken)
+  const double join_window_s_;   // RigTiming.auto_run_join_window_s
+  bool started_ = false;         // the first request's law taken (auto-run: auto_run() called)
+  bool joined_late_ = false;     // auto-run, first sample past the join window: STANDBY, operated
+  std::optional<double> first_sample_t_;  // plant time of the first sensor sample received
   bool stopped_ = false;         // enter_safe_state(): the service is leaving
   std::string stop_reason_;
   bool liveliness_alive_ = true;

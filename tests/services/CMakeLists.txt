@@ -20,6 +20,12 @@ ehs_add_test(services_supervisor_node_test
   LIBS ehs_rig_nodes
   LABELS unit)
 
+# Issue 5: a supervisor joining a running loop, and the cut-off timer.
+ehs_add_test(services_rejoin_test
+  SOURCES rejoin_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 # Multi-process tests: the real executables over Fast DDS, one domain per test.
 set(EHS_RIG_TEST_DEFS EHS_RIG_BIN_DIR="$<TARGET_FILE_DIR:ehs-rig>" EHS_SIM_BIN="$<TARGET_FILE:ehs-sim>")
 ehs_add_test(services_integration_test

@@ -383,6 +383,51 @@ TEST(SupervisorScenario, ForceRunningStartsWithoutCommands) {
   EXPECT_THROW(s.sup.force_running("pid"), std::logic_error);
 }
 
+// A supervisor that joins a running loop (restarted after a crash) has its
+// first sample at t = 12.345 s: auto-run leaves it in STANDBY, and however
+// many valid requests arrive, none reaches the valve before arm and start.
+TEST(SupervisorScenario, AutoRunAfterJoiningARunningLoopNeverDrivesTheValveUntilArmAndStart) {
+  SupervisorScript s;
+  s.k = 12345;
+  const RunJoin join{s.t(), 0.1};
+  EXPECT_THROW(s.sup.auto_run("lqr", join), std::invalid_argument);
+  EXPECT_THROW(s.sup.auto_run("pid", RunJoin{kNaN, 0.1}), std::invalid_argument);
+  EXPECT_EQ(s.sup.auto_run("pid", join), Mode::kStandby);
+  for (int i = 0; i < 500; ++i) {
+    const auto out = s.sample(5.0);
+    ASSERT_EQ(out.mode, Mode::kStandby);
+    ASSERT_EQ(out.u_ma, 0.0);
+    ASSERT_EQ(out.source, CommandSource::kIdle);
+    ASSERT_EQ(out.mode_reason, "joined a running loop at t=12.345 s; arm and start with ehsctl");
+  }
+  EXPECT_THROW(s.sup.auto_run("pid", join), std::logic_error);  // decided once
+  auto out = s.command(CommandKind::kArm, 5.0);
+  EXPECT_TRUE(out.ack->accepted);
+  EXPECT_EQ(out.u_ma, 0.0);
+  out = s.command(CommandKind::kStart, 5.0);
+  EXPECT_TRUE(out.ack->accepted);
+  EXPECT_EQ(out.mode, Mode::kRunning);
+  EXPECT_EQ(out.u_ma, 5.0);
+  EXPECT_EQ(out.source, CommandSource::kRequest);
+}
+
+// Seen from its start, auto_run is force_running: the same outputs bit for
+// bit (the lockstep rig's equality with ehs-sim rests on it).
+TEST(SupervisorScenario, AutoRunFromTheStartEqualsForceRunning) {
+  SupervisorScript forced;
+  SupervisorScript automatic;
+  forced.sup.force_running("narc");
+  EXPECT_EQ(automatic.sup.auto_run("narc", RunJoin{0.0, 0.1}), Mode::kRunning);
+  for (int i = 0; i < 1000; ++i) {
+    const double u = 12.0 * std::sin(0.01 * i);
+    const auto a = forced.sample(u);
+    const auto b = automatic.sample(u);
+    ASSERT_EQ(a.u_ma, b.u_ma) << i;
+    ASSERT_EQ(a.source, b.source) << i;
+    ASSERT_EQ(a.mode, b.mode) << i;
+  }
+}
+
 TEST(SupervisorScenario, EmergencyStopNullsTheValveAndLatches) {
   SupervisorScript s(position_hold_config());
   s.bring_up(6.0);

@@ -65,7 +65,11 @@ TEST(TransitionTable, EveryRowFiresAsDeclared) {
     const auto kind = kind_of(row.event);
     if (kind) in.command = ModeCommand{41, *kind, row.guard == Guard::kKnownLaw ? "drc" : ""};
 
-    const MachineStep ms = row.event == Event::kForceRun ? force_run(s, "pid", kT) : step(s, in);
+    // auto_run at kT: seen from the start with a window reaching past it, joined late without.
+    const RunJoin join{kT, row.guard == Guard::kSeenFromStart ? 2 * kT : kT / 2};
+    const MachineStep ms = row.event == Event::kForceRun  ? force_run(s, "pid", kT)
+                           : row.event == Event::kAutoRun ? auto_run(s, "pid", join)
+                                                          : step(s, in);
     ASSERT_EQ(ms.fired, std::vector<std::size_t>{i});
     EXPECT_EQ(ms.next.mode, row.to);
     if (kind) {
@@ -93,7 +97,8 @@ TEST(TransitionTable, EveryRowFiresAsDeclared) {
       case Action::kRecordLaw: EXPECT_EQ(ms.next.active_law, "drc"); break;
       case Action::kPassRequests:
         EXPECT_TRUE(ms.started_running);
-        EXPECT_EQ(ms.next.active_law, row.event == Event::kForceRun ? "pid" : "narc");
+        EXPECT_EQ(ms.next.active_law,
+                  row.event == Event::kForceRun || row.event == Event::kAutoRun ? "pid" : "narc");
         break;
       case Action::kEnterSafeState: EXPECT_TRUE(ms.entered_safe_state); break;
       case Action::kNone:
@@ -269,6 +274,57 @@ TEST(TransitionTable, ConditionsApplyBeforeTheCommand) {
 
 TEST(TransitionTable, ForceRunOnlyFromInit) {
   EXPECT_THROW(force_run(state_in(Mode::kStandby), "pid", 0.0), std::logic_error);
+}
+
+TEST(TransitionTable, AutoRunOnlyFromInit) {
+  for (Mode mode : {Mode::kStandby, Mode::kArmed, Mode::kRunning, Mode::kHold, Mode::kFault,
+                    Mode::kEstop}) {
+    EXPECT_THROW(auto_run(state_in(mode), "pid", RunJoin{0.0, 0.1}), std::logic_error)
+        << to_string(mode);
+    EXPECT_THROW(auto_run(state_in(mode), "pid", RunJoin{kT, 0.1}), std::logic_error)
+        << to_string(mode);
+  }
+}
+
+// Row "INIT + auto_run(LAW), first sample within the join window": RUNNING
+// with the controller's law, as ehs-sim.
+TEST(TransitionTable, AutoRunFromTheStartOfTheRunRuns) {
+  const MachineStep ms = auto_run(state_in(Mode::kInit), "pid", RunJoin{0.0, 0.1});
+  EXPECT_EQ(ms.next.mode, Mode::kRunning);
+  EXPECT_EQ(ms.next.active_law, "pid");
+  EXPECT_TRUE(ms.started_running);
+  EXPECT_EQ(ms.next.mode_reason, "auto-run with pid from the start of the run at t=0.000 s");
+  // The window is inclusive: a first sample exactly at its end is the start.
+  EXPECT_EQ(auto_run(state_in(Mode::kInit), "pid", RunJoin{0.1, 0.1}).next.mode, Mode::kRunning);
+}
+
+// Row "INIT + auto_run(LAW), first sample past the join window": STANDBY,
+// valve null, a reason that says what to do, the law untouched; only arm and
+// start take it to RUNNING.
+TEST(TransitionTable, AutoRunAfterJoiningARunningLoopWaitsInStandby) {
+  MachineStep ms = auto_run(state_in(Mode::kInit), "pid", RunJoin{kT, 0.1});
+  EXPECT_EQ(ms.next.mode, Mode::kStandby);
+  EXPECT_FALSE(ms.started_running);
+  EXPECT_FALSE(ms.entered_safe_state);
+  EXPECT_EQ(ms.next.active_law, "narc");
+  EXPECT_EQ(ms.next.mode_reason, "joined a running loop at t=12.345 s; arm and start with ehsctl");
+  EXPECT_EQ(auto_run(state_in(Mode::kInit), "pid", RunJoin{0.1001, 0.1}).next.mode,
+            Mode::kStandby);
+  EXPECT_EQ(auto_run(state_in(Mode::kInit), "pid", RunJoin{0.001, 0.0}).next.mode,
+            Mode::kStandby);  // window 0: only a first sample at t = 0 auto-runs
+
+  // Fresh requests alone change nothing; arm then start do.
+  MachineInputs in = quiet(Mode::kStandby);
+  MachineStep idle = step(ms.next, in);
+  EXPECT_EQ(idle.next.mode, Mode::kStandby);
+  EXPECT_TRUE(idle.fired.empty());
+  in.command = ModeCommand{1, CommandKind::kArm, ""};
+  ms = step(ms.next, in);
+  EXPECT_EQ(ms.next.mode, Mode::kArmed);
+  in.command = ModeCommand{2, CommandKind::kStart, ""};
+  ms = step(ms.next, in);
+  EXPECT_EQ(ms.next.mode, Mode::kRunning);
+  EXPECT_TRUE(ms.started_running);
 }
 
 TEST(TransitionTable, DocsQuoteTheDeclaredTable) {
