@@ -12,7 +12,7 @@ target_include_directories(ehs_plant_sim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_plant_sim PUBLIC ehs_config ehs_proto PRIVATE ehs_warnings)
 # sqrt never sees a negative argument here (cylinder_model.h), so the errno
 # path it would otherwise check after every call is dead weight.
-target_compile_options(ehs_plant_sim PRIVATE -fno-math-errno)
+target_compile_options(ehs_plant_sim PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
 
 # Step-halving study of the integrator sub-step (docs/plant-model.md).
 add_executable(plant_step_halving step_halving_main.cpp)

@@ -54,44 +54,91 @@ inline double valve_opening(const PlantParameters& p, const PlantState& s, doubl
   return p.valve_lag ? s.spool_ma : u_ma;
 }
 
-// derivatives() with the valve lag fixed at compile time (kLag ==
-// p.valve_lag), for the integrator's inner loop: the same arithmetic.
+// The derivative at s and, in the same pass, the RK4 stage state
+// base + a*derivative, with the valve lag fixed at compile time (kLag ==
+// p.valve_lag). The integrator is bound by the latency of the chain from one
+// stage's pressures to the next's (docs/plant-model.md), so the stage
+// pressures are formed as sums of products whose factors, except the square
+// roots R and the velocity v, are known early:
+//
+//   p1 + a*p1' = ((base.p1 - a*c1*Ct*(p1 - p2)) - (a*c1*A1)*v) + (a*c1*g*xv)*R1,  c1 = be/V1
+//
+// (resp. for p2), and the limits are tested only where they can act. Each
+// stage then waits for a subtraction, a square root, a multiplication and an
+// addition of the pressure. The derivative itself is eq. (1)-(3) in the
+// textbook order; the stage states differ from base + a*derivative in the
+// last bits only. Always inlined: called four times per RK4 step, and a call
+// would spill the whole state to memory on the critical chain.
 template <bool kLag>
-inline PlantDerivative derivatives_with_lag(const PlantParameters& p, const PlantState& s,
-                                            double u_ma, double fl_n) {
+[[gnu::always_inline]] inline PlantDerivative derivative_and_stage(const PlantParameters& p, const PlantState& s,
+                                            double u_ma, double fl_n, const PlantState& base,
+                                            double a, PlantState* stage) {
   const double xv = kLag ? s.spool_ma : u_ma;
   // The roots straight from the state (not from the clamped copies below):
   // one operation less on the critical path of every RK4 stage.
   const ValveRoots r = valve_roots(p, s.p1, s.p2, xv);
-  const double p1 = std::clamp(s.p1, p.pr, p.ps);
-  const double p2 = std::clamp(s.p2, p.pr, p.ps);
-  const double q1 = p.g * xv * r.r1;
-  const double q2 = p.g * xv * r.r2;
+  // Forces and leakage see the pressures clamped to [Pr, Ps]; a pressure at a
+  // bound is rare, so the clamp is a branch, not a min/max on every stage.
+  const bool p1_at_bound = !(s.p1 < p.ps && s.p1 > p.pr);
+  const bool p2_at_bound = !(s.p2 < p.ps && s.p2 > p.pr);
+  double p1 = s.p1;
+  double p2 = s.p2;
+  if (p1_at_bound) p1 = std::clamp(p1, p.pr, p.ps);
+  if (p2_at_bound) p2 = std::clamp(p2, p.pr, p.ps);
 
+  // End stops: only when the piston is at one can they change v, acc or x1.
   const bool at_top = s.x1 >= p.x_max;
   const bool at_bottom = s.x1 <= -p.x_max;
   double v = s.x2;
-  if ((at_top && v > 0.0) || (at_bottom && v < 0.0)) v = 0.0;
+  double x1 = s.x1;
+  if (at_top || at_bottom) {
+    if ((at_top && v > 0.0) || (at_bottom && v < 0.0)) v = 0.0;
+    x1 = at_top ? p.x_max : -p.x_max;
+  }
   double acc = (p.a1 * p1 - p.a2 * p2 - fl_n - p.friction.force(v)) * p.inv_mass;
   if ((at_top && v == 0.0 && acc > 0.0) || (at_bottom && v == 0.0 && acc < 0.0)) acc = 0.0;
 
-  const double x1 = std::clamp(s.x1, -p.x_max, p.x_max);
+  const double c1 = p.beta_e / (p.v01 + p.a1 * x1);
+  const double c2 = p.beta_e / (p.v02 - p.a2 * x1);
+  const double gxv = p.g * xv;
   const double leak = p.ct * (p1 - p2);
-  double dp1 = p.beta_e / (p.v01 + p.a1 * x1) * (q1 - p.a1 * v - leak);
-  double dp2 = p.beta_e / (p.v02 - p.a2 * x1) * (-q2 + p.a2 * v + leak);
-  if ((p1 >= p.ps && dp1 > 0.0) || (p1 <= p.pr && dp1 < 0.0)) dp1 = 0.0;
-  if ((p2 >= p.ps && dp2 > 0.0) || (p2 <= p.pr && dp2 < 0.0)) dp2 = 0.0;
 
   PlantDerivative d;
   d.x1 = v;
   d.x2 = acc;
-  d.p1 = dp1;
-  d.p2 = dp2;
+  d.p1 = c1 * (gxv * r.r1 - p.a1 * v - leak);
+  d.p2 = c2 * (-gxv * r.r2 + p.a2 * v + leak);
+  const double ac1 = a * c1;
+  const double ac2 = a * c2;
+  stage->p1 = ((base.p1 - ac1 * leak) - (ac1 * p.a1) * v) + (ac1 * gxv) * r.r1;
+  stage->p2 = ((base.p2 + ac2 * leak) + (ac2 * p.a2) * v) - (ac2 * gxv) * r.r2;
+  // At a bound, a rate that would push the pressure further out is 0 (the
+  // relief valve / cavitation holds it there).
+  if (p1_at_bound && ((p1 >= p.ps && d.p1 > 0.0) || (p1 <= p.pr && d.p1 < 0.0))) {
+    d.p1 = 0.0;
+    stage->p1 = base.p1;
+  }
+  if (p2_at_bound && ((p2 >= p.ps && d.p2 > 0.0) || (p2 <= p.pr && d.p2 < 0.0))) {
+    d.p2 = 0.0;
+    stage->p2 = base.p2;
+  }
   if constexpr (kLag) {
     d.spool_ma = s.spool_rate_ma_per_s;
     d.spool_rate = p.wn2 * (u_ma - s.spool_ma) - p.two_zeta_wn * s.spool_rate_ma_per_s;
   }
+  stage->x1 = base.x1 + a * d.x1;
+  stage->x2 = base.x2 + a * d.x2;
+  stage->spool_ma = base.spool_ma + a * d.spool_ma;
+  stage->spool_rate_ma_per_s = base.spool_rate_ma_per_s + a * d.spool_rate;
   return d;
+}
+
+// The derivative alone (derivative_and_stage without a stage to form).
+template <bool kLag>
+inline PlantDerivative derivatives_with_lag(const PlantParameters& p, const PlantState& s,
+                                            double u_ma, double fl_n) {
+  PlantState unused;
+  return derivative_and_stage<kLag>(p, s, u_ma, fl_n, s, 0.0, &unused);
 }
 
 // Full derivative at state s, valve current u (mA) and load force fL (N).

@@ -27,17 +27,6 @@ double effective_substep(const PlantParameters& p) {
   return h;
 }
 
-PlantState add_scaled(const PlantState& s, const PlantDerivative& d, double h) {
-  PlantState r;
-  r.x1 = s.x1 + h * d.x1;
-  r.x2 = s.x2 + h * d.x2;
-  r.p1 = s.p1 + h * d.p1;
-  r.p2 = s.p2 + h * d.p2;
-  r.spool_ma = s.spool_ma + h * d.spool_ma;
-  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s + h * d.spool_rate;
-  return r;
-}
-
 // Time in (0, h) where the spool passes zero between states a and b, from the
 // cubic Hermite interpolant of its values and rates (accurate to O(h^4)),
 // found by bisection (the signs at the ends differ).
@@ -82,40 +71,44 @@ inline void enforce_limits(const PlantParameters& p, PlantState* s) {
 
 // One classical RK4 step from s, followed by enforce_limits. fL = f_steps +
 // sines, whose value at t is f_smooth0; *f_smooth1 gets their value at t + h.
-// kLag == p.valve_lag and kSines == load.has_sines().
+// kLag == p.valve_lag and kSines == load.has_sines(). Each stage forms the
+// next stage's state in the same pass (derivative_and_stage), the last one
+// the result s + h/6 (k1 + 2 k2 + 2 k3) + h/6 k4. Always inlined into the
+// sub-step loop, where the state then stays in registers.
 template <bool kLag, bool kSines>
-inline PlantState rk4(const PlantParameters& p, const LoadForce& load, const PlantState& s,
+[[gnu::always_inline]] inline PlantState rk4(const PlantParameters& p, const LoadForce& load, const PlantState& s,
                       double u_ma, double t, double h, double f_steps, double f_smooth0,
                       double* f_smooth1) {
   const double half = 0.5 * h;
+  const double w = h / 6.0;
   const double f_smooth_mid = kSines ? load.smooth_at(t + half) : 0.0;
   *f_smooth1 = kSines ? load.smooth_at(t + h) : 0.0;
   const double f0 = f_steps + f_smooth0;
   const double fm = f_steps + f_smooth_mid;
   const double f1 = f_steps + *f_smooth1;
 
-  const PlantDerivative k1 = derivatives_with_lag<kLag>(p, s, u_ma, f0);
-  const PlantDerivative k2 = derivatives_with_lag<kLag>(p, add_scaled(s, k1, half), u_ma, fm);
-  const PlantDerivative k3 = derivatives_with_lag<kLag>(p, add_scaled(s, k2, half), u_ma, fm);
-  const PlantDerivative k4 = derivatives_with_lag<kLag>(p, add_scaled(s, k3, h), u_ma, f1);
-
-  const double w = h / 6.0;
-  PlantState r;
-  r.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1) + k4.x1);
-  r.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2) + k4.x2);
-  r.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1) + k4.p1);
-  r.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2) + k4.p2);
-  r.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma) + k4.spool_ma);
-  r.spool_rate_ma_per_s = s.spool_rate_ma_per_s +
-                          w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate) + k4.spool_rate);
+  PlantState s2, s3, s4, r;
+  const PlantDerivative k1 = derivative_and_stage<kLag>(p, s, u_ma, f0, s, half, &s2);
+  const PlantDerivative k2 = derivative_and_stage<kLag>(p, s2, u_ma, fm, s, half, &s3);
+  const PlantDerivative k3 = derivative_and_stage<kLag>(p, s3, u_ma, fm, s, h, &s4);
+  PlantState base;
+  base.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1));
+  base.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2));
+  base.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1));
+  base.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2));
+  base.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma));
+  base.spool_rate_ma_per_s =
+      s.spool_rate_ma_per_s + w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate));
+  derivative_and_stage<kLag>(p, s4, u_ma, f1, base, w, &r);
   enforce_limits(p, &r);
   return r;
 }
 
 // The sub-step from s of length h whose full RK4 step `full` crossed spool
-// zero, redone as two steps meeting at the crossing.
+// zero, redone as two steps meeting at the crossing. Rare (a few sub-steps
+// per reversal), so kept out of line, away from the common path's registers.
 template <bool kLag, bool kSines>
-PlantState rk4_split(const PlantParameters& p, const LoadForce& load, const PlantState& s,
+[[gnu::noinline]] PlantState rk4_split(const PlantParameters& p, const LoadForce& load, const PlantState& s,
                      const PlantState& full, double u_ma, double t, double h, double f_steps,
                      double f_smooth0, double* f_smooth1) {
   const double tau = spool_zero_crossing(s, full, h);
