@@ -7,6 +7,7 @@ endif()
 ehs_add_test(services_base_test
   SOURCES conversions_test.cpp timing_classifier_test.cpp latency_histogram_test.cpp
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
+          cpu_wakeup_latency_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
 
@@ -27,6 +28,16 @@ ehs_add_test(services_rejoin_test
   LABELS unit)
 
 # Multi-process tests: the real executables over Fast DDS, one domain per test.
+if(TARGET ehsctl)
+  ehs_add_test(services_rejoin_integration_test
+    SOURCES rejoin_integration_test.cpp
+    LIBS ehs_rig_launcher
+    LABELS integration)
+  target_compile_definitions(services_rejoin_integration_test PRIVATE
+    EHS_RIG_BIN_DIR="$<TARGET_FILE_DIR:ehs-rig>" EHS_SIM_BIN="$<TARGET_FILE:ehs-sim>"
+    EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+  add_dependencies(services_rejoin_integration_test ehs-rig ehs-sim ehsctl)
+endif()
 set(EHS_RIG_TEST_DEFS EHS_RIG_BIN_DIR="$<TARGET_FILE_DIR:ehs-rig>" EHS_SIM_BIN="$<TARGET_FILE:ehs-sim>")
 ehs_add_test(services_integration_test
   SOURCES rig_integration_test.cpp

@@ -1,0 +1,184 @@
+// Rejoining a running rig with the real executables over Fast DDS (issue 5):
+// a supervisor SIGKILLed and started again into a running lockstep rig comes
+// up in STANDBY and forwards nothing until `ehsctl arm` + `ehsctl start`; a
+// filter whose peers vanished leaves with code 5 (RigTiming.exit_when_cut_off_s).
+// UDP, not shared memory: a process killed while it holds a Fast DDS 2.9
+// shared-memory port lock makes its peers abort (idl/ehs_rig.proto).
+// Domains 216-217.
+#include <signal.h>
+
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "integration_helpers.h"
+#include "services/app/trace_files.h"
+#include "services/nodes/plant_node.h"
+
+namespace ts = ehs::services::testing_support;
+using ehs::services::ChildProcess;
+
+namespace {
+
+constexpr const char* kLockstepUdp = "clock: LOCKSTEP\ntransport: UDP\n";
+
+// "key":"value" or "key":number in ehsctl's one-line JSON, as text.
+std::string json_value(const std::string& text, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const auto at = text.rfind(k);
+  if (at == std::string::npos) return "";
+  auto start = at + k.size();
+  if (start < text.size() && text[start] == '"') {
+    const auto end = text.find('"', start + 1);
+    return text.substr(start + 1, end - start - 1);
+  }
+  const auto end = text.find_first_of(",}", start);
+  return text.substr(start, end - start);
+}
+
+struct Ctl {
+  std::string dir, domain, rig;
+  int n = 0;
+  ts::Output operator()(std::vector<std::string> args, double timeout_s = 30) {
+    std::vector<std::string> argv = {EHSCTL_BIN, "--domain", domain, "--rig", rig};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return ts::run(argv, dir + "/ehsctl" + std::to_string(n++) + ".log", timeout_s);
+  }
+  ts::Output status() { return (*this)({"--json", "status"}); }
+};
+
+// Polls `ehsctl --json status` until pred holds (true) or timeout_s passed.
+template <class Pred>
+bool wait_status(Ctl& ctl, double timeout_s, Pred pred, ts::Output* last) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < deadline) {
+    *last = ctl.status();
+    if (last->exit_code == 0 && pred(last->text)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return false;
+}
+
+double number(const std::string& text, const std::string& key) {
+  const std::string v = json_value(text, key);
+  return v.empty() ? -1.0 : std::stod(v);
+}
+
+TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandbyUntilArmAndStart) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string domain = "216";
+  // Long enough that the lockstep plant (as fast as the loop answers) is
+  // still running when the test arms and starts; stopped at the end.
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 600.0);
+  const std::string rig = dir + "/rig.pbtxt";
+  ts::write_text(rig, kLockstepUdp);
+  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
+                                           "--rig", rig, "--domain", domain};
+  auto args = [&](const char* svc, std::vector<std::string> extra) {
+    std::vector<std::string> a = {ts::bin(svc)};
+    a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  auto sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
+                                            dir + "/sup.log");
+  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
+                    dir + "/ctrl.log");
+  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}),
+                     dir + "/plant.log");
+  Ctl ctl{dir, domain, rig};
+  ts::Output o;
+
+  // Auto-run from sample 0, well past the 0.1 s join window.
+  ASSERT_TRUE(wait_status(ctl, 60, [](const std::string& t) {
+    return json_value(t, "mode") == "RUNNING" && number(t, "last_sample_time_s") > 1.0;
+  }, &o)) << o.text << ts::read_text(dir + "/sup.log");
+
+  ::kill(sup->pid(), SIGKILL);
+  sup->stop(std::chrono::milliseconds(1000));  // reaps it
+  sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
+                                       dir + "/sup2.log");
+  ASSERT_TRUE(wait_status(ctl, 30, [](const std::string& t) {
+    return json_value(t, "mode") == "STANDBY";
+  }, &o)) << o.text << ts::read_text(dir + "/sup2.log");
+  EXPECT_NE(json_value(o.text, "mode_reason").find("joined a running loop at t="),
+            std::string::npos) << o.text;
+  EXPECT_NE(json_value(o.text, "mode_reason").find("; arm and start with ehsctl"),
+            std::string::npos) << o.text;
+  const double k_standby = number(o.text, "last_sample_seq");
+
+  // Requests arrive all along; the supervisor stays in STANDBY, answers every
+  // sample with the valve null (the lockstep plant moves on) and forwards nothing.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  o = ctl.status();
+  EXPECT_EQ(json_value(o.text, "mode"), "STANDBY") << o.text;
+  EXPECT_EQ(json_value(o.text, "commands_forwarded"), "0") << o.text;
+  const double k_held = number(o.text, "last_sample_seq");
+  EXPECT_GT(k_held, k_standby) << o.text;
+  EXPECT_NE(ts::read_text(dir + "/sup2.log").find("mode STANDBY: joined a running loop"),
+            std::string::npos) << ts::read_text(dir + "/sup2.log");
+
+  o = ctl({"arm"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  o = ctl({"start"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(wait_status(ctl, 30, [](const std::string& t) {
+    return json_value(t, "mode") == "RUNNING" && number(t, "commands_forwarded") > 100;
+  }, &o)) << o.text;
+
+  for (ChildProcess* p : {&plant, &filter, &ctrl, sup.get()}) p->stop(std::chrono::milliseconds(5000));
+  const auto trace = ehs::services::read_plant_trace(dir + "/plant.csv");
+  ASSERT_GT(trace.size(), static_cast<std::size_t>(k_held)) << "plant trace too short";
+  for (std::size_t k = static_cast<std::size_t>(k_standby); k <= static_cast<std::size_t>(k_held);
+       ++k) {
+    ASSERT_EQ(trace[k].source, static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE)) << k;
+    ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
+  }
+}
+
+// The filter's only peer, the plant, is SIGKILLed (no controller reads its
+// output): once the participant lease drops the plant, every input and output
+// is unmatched, and after exit_when_cut_off_s it leaves with code 5 and says why.
+TEST(RejoinIntegration, AServiceWithoutAnyPeerLeftExitsWithTheCutOffCode) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string domain = "217";
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 60.0);
+  const std::string rig = dir + "/rig.pbtxt";
+  ts::write_text(rig, std::string(kLockstepUdp) + "timing { exit_when_cut_off_s: 0.5 }\n");
+  const std::vector<std::string> common = {"--scenario", scenario, "--rig", rig,
+                                           "--domain", domain};
+  std::vector<std::string> fa = {ts::bin("ehs-filter")};
+  fa.insert(fa.end(), common.begin(), common.end());
+  std::vector<std::string> pa = {ts::bin("ehs-plant")};
+  pa.insert(pa.end(), common.begin(), common.end());
+  ChildProcess filter("ehs-filter", fa, dir + "/filter.log");
+  ChildProcess plant("ehs-plant", pa, dir + "/plant.log");
+  // The plant re-sends sample 0 (nobody answers): the filter has its input.
+  // Matching takes tens of milliseconds; 3 s leaves room for a busy host.
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  ASSERT_TRUE(filter.running()) << ts::read_text(dir + "/filter.log");
+  ::kill(plant.pid(), SIGKILL);
+  plant.stop(std::chrono::milliseconds(1000));
+  // Participant lease (1 s) + 0.5 s; bounded well above.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (filter.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_FALSE(filter.running()) << ts::read_text(dir + "/filter.log");
+  ASSERT_TRUE(filter.poll() && WIFEXITED(filter.status())) << filter.describe();
+  EXPECT_EQ(WEXITSTATUS(filter.status()), 5) << ts::read_text(dir + "/filter.log");
+  EXPECT_NE(ts::read_text(dir + "/filter.log")
+                .find("ehs-filter: every input and output has been unmatched for 0.5 s (network "
+                      "cut?); exiting with code 5 so the restart policy starts a fresh participant"),
+            std::string::npos)
+      << ts::read_text(dir + "/filter.log");
+}
+
+}  // namespace
