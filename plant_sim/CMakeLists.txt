@@ -11,7 +11,9 @@ add_library(ehs_plant_sim STATIC
 target_include_directories(ehs_plant_sim PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_plant_sim PUBLIC ehs_config ehs_proto PRIVATE ehs_warnings)
 # sqrt never sees a negative argument here (cylinder_model.h), so the errno
-# path it would otherwise check after every call is dead weight.
+# path it would otherwise check after every call is dead weight. The RK4
+# stages are one latency-bound scalar chain: SLP vectorisation only pairs p1
+# with p2 through shuffles that lengthen it (about 10 % slower, bench_plant).
 target_compile_options(ehs_plant_sim PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
 
 # Step-halving study of the integrator sub-step (docs/plant-model.md).

@@ -49,6 +49,15 @@ inline ValveRoots valve_roots(const PlantParameters& p, double p1, double p2, do
   return {std::sqrt(std::max(p1 - p.pr, 0.0)), std::sqrt(std::max(p.ps - p2, 0.0))};
 }
 
+// valve_roots() for pressures strictly inside (Pr, Ps), where no argument can
+// be negative: one square root per edge without the max, which the compiler
+// would otherwise turn into a branch around each root and a merge through
+// memory, on the integrator's critical chain.
+inline ValveRoots valve_roots_inside(const PlantParameters& p, double p1, double p2, double xv) {
+  const bool extending = xv >= 0.0;
+  return {std::sqrt(extending ? p.ps - p1 : p1 - p.pr), std::sqrt(extending ? p2 - p.pr : p.ps - p2)};
+}
+
 // The valve opening the flows see: the spool state with the lag, else u itself.
 inline double valve_opening(const PlantParameters& p, const PlantState& s, double u_ma) {
   return p.valve_lag ? s.spool_ma : u_ma;
@@ -74,13 +83,16 @@ template <bool kLag>
                                             double u_ma, double fl_n, const PlantState& base,
                                             double a, PlantState* stage) {
   const double xv = kLag ? s.spool_ma : u_ma;
-  // The roots straight from the state (not from the clamped copies below):
-  // one operation less on the critical path of every RK4 stage.
-  const ValveRoots r = valve_roots(p, s.p1, s.p2, xv);
   // Forces and leakage see the pressures clamped to [Pr, Ps]; a pressure at a
   // bound is rare, so the clamp is a branch, not a min/max on every stage.
   const bool p1_at_bound = !(s.p1 < p.ps && s.p1 > p.pr);
   const bool p2_at_bound = !(s.p2 < p.ps && s.p2 > p.pr);
+  // The roots straight from the state (not from the clamped copies below):
+  // one operation less on the critical path of every RK4 stage.
+  // (__builtin_expect: lay the inside case out as the straight path.)
+  const bool any_at_bound = __builtin_expect(p1_at_bound || p2_at_bound, 0);
+  const ValveRoots r = any_at_bound ? valve_roots(p, s.p1, s.p2, xv)
+                                    : valve_roots_inside(p, s.p1, s.p2, xv);
   double p1 = s.p1;
   double p2 = s.p2;
   if (p1_at_bound) p1 = std::clamp(p1, p.pr, p.ps);
@@ -91,7 +103,7 @@ template <bool kLag>
   const bool at_bottom = s.x1 <= -p.x_max;
   double v = s.x2;
   double x1 = s.x1;
-  if (at_top || at_bottom) {
+  if (__builtin_expect(at_top || at_bottom, 0)) {
     if ((at_top && v > 0.0) || (at_bottom && v < 0.0)) v = 0.0;
     x1 = at_top ? p.x_max : -p.x_max;
   }

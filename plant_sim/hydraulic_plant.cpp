@@ -55,6 +55,16 @@ double spool_zero_crossing(const PlantState& a, const PlantState& b, double h) {
   return 0.5 * (lo + hi) * h;
 }
 
+// *sum += 2 k (RK4's weights of its middle stages).
+inline void add_twice(const PlantDerivative& k, PlantDerivative* sum) {
+  sum->x1 += 2.0 * k.x1;
+  sum->x2 += 2.0 * k.x2;
+  sum->p1 += 2.0 * k.p1;
+  sum->p2 += 2.0 * k.p2;
+  sum->spool_ma += 2.0 * k.spool_ma;
+  sum->spool_rate += 2.0 * k.spool_rate;
+}
+
 // After every sub-step: pressures into [Pr, Ps], the piston within the stops.
 inline void enforce_limits(const PlantParameters& p, PlantState* s) {
   s->p1 = std::clamp(s->p1, p.pr, p.ps);
@@ -87,18 +97,21 @@ template <bool kLag, bool kSines>
   const double fm = f_steps + f_smooth_mid;
   const double f1 = f_steps + *f_smooth1;
 
+  // sum = k1 + 2 k2 + 2 k3, accumulated as the stages go so that only the
+  // running sum stays live (16 SSE registers hold little more than one state).
   PlantState s2, s3, s4, r;
-  const PlantDerivative k1 = derivative_and_stage<kLag>(p, s, u_ma, f0, s, half, &s2);
+  PlantDerivative sum = derivative_and_stage<kLag>(p, s, u_ma, f0, s, half, &s2);
   const PlantDerivative k2 = derivative_and_stage<kLag>(p, s2, u_ma, fm, s, half, &s3);
+  add_twice(k2, &sum);
   const PlantDerivative k3 = derivative_and_stage<kLag>(p, s3, u_ma, fm, s, h, &s4);
+  add_twice(k3, &sum);
   PlantState base;
-  base.x1 = s.x1 + w * (k1.x1 + 2.0 * (k2.x1 + k3.x1));
-  base.x2 = s.x2 + w * (k1.x2 + 2.0 * (k2.x2 + k3.x2));
-  base.p1 = s.p1 + w * (k1.p1 + 2.0 * (k2.p1 + k3.p1));
-  base.p2 = s.p2 + w * (k1.p2 + 2.0 * (k2.p2 + k3.p2));
-  base.spool_ma = s.spool_ma + w * (k1.spool_ma + 2.0 * (k2.spool_ma + k3.spool_ma));
-  base.spool_rate_ma_per_s =
-      s.spool_rate_ma_per_s + w * (k1.spool_rate + 2.0 * (k2.spool_rate + k3.spool_rate));
+  base.x1 = s.x1 + w * sum.x1;
+  base.x2 = s.x2 + w * sum.x2;
+  base.p1 = s.p1 + w * sum.p1;
+  base.p2 = s.p2 + w * sum.p2;
+  base.spool_ma = s.spool_ma + w * sum.spool_ma;
+  base.spool_rate_ma_per_s = s.spool_rate_ma_per_s + w * sum.spool_rate;
   derivative_and_stage<kLag>(p, s4, u_ma, f1, base, w, &r);
   enforce_limits(p, &r);
   return r;
