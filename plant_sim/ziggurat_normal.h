@@ -42,17 +42,16 @@ class ZigguratNormal {
     for (;;) {
       const std::uint64_t bits = g();
       const auto i = static_cast<unsigned>(bits & kLayerMask);
-      const bool negative = ((bits >> kSignBit) & 1u) != 0;
+      // +1 or -1 exactly, from the sign bit. A multiplication, not a branch:
+      // the bit is random, so a branch on it mispredicts every other variate.
+      const double sign = 1.0 - 2.0 * static_cast<double>((bits >> kSignBit) & 1u);
       const double x = static_cast<double>(bits >> kMagnitudeShift) * kTwoPowMinus53 * t_->x[i];
       // Inside the part of layer i that lies wholly under f: the common case.
-      if (x < t_->x[i + 1]) return negative ? -x : x;
-      if (i == 0) {
-        const double tail = tail_beyond_r(g);
-        return negative ? -tail : tail;
-      }
+      if (x < t_->x[i + 1]) return sign * x;
+      if (i == 0) return sign * tail_beyond_r(g);
       // The wedge between x[i+1] and x[i]: accept against f itself.
       const double y = t_->f[i] + uniform(g) * (t_->f[i + 1] - t_->f[i]);
-      if (y < std::exp(-0.5 * x * x)) return negative ? -x : x;
+      if (y < std::exp(-0.5 * x * x)) return sign * x;
     }
   }
 
