@@ -30,7 +30,10 @@ double SlidingModeObserver::update(double xb3) {
   const double rho = p_.beta * std::exp(std::min(p_.exponent_gain * magnitude, p_.exponent_cap));
   // |v| T <= |e|: the discrete injection may close the gap but never overshoot it.
   const double speed = std::min(rho, magnitude / dt_);
-  const double v = e > 0.0 ? speed : (e < 0.0 ? -speed : 0.0);
+  // speed * sign(e), 0 for e = 0 (or NaN). The sign of e chatters from sample
+  // to sample (a sliding mode), so it is copied onto speed rather than
+  // branched on; only e = 0 is tested, and it is rare.
+  const double v = std::islessgreater(e, 0.0) ? std::copysign(speed, e) : 0.0;
   w1_ += v * dt_;
   return filter_.update(v);
 }
