@@ -15,16 +15,19 @@ namespace topics = services::topics;
 using services::TopicKind;
 
 constexpr std::chrono::milliseconds kWaitStep{5};
-// The durable status history has drained when no status arrived for this long
-// (shorter than the supervisor's 100 ms status period), or after the maximum.
-constexpr std::chrono::milliseconds kHistoryQuiet{40};
-constexpr std::chrono::milliseconds kHistoryDrainMax{400};
+// The supervisor publishes its status every 100 ms (ehs_supervisor_main.cpp):
+// a status published after this client started arrives within one period on
+// a quiet host. Ten periods cover a loaded one; after that (a stopped
+// supervisor, or a host clock far ahead of ours) the newest durable status
+// is shown.
+constexpr std::chrono::milliseconds kLiveStatusMax{1000};
 
 }  // namespace
 
 DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string& qos_file,
                                  bool loop_topics)
     : client_("ehsctl@" + std::to_string(static_cast<long long>(getpid()))),
+      created_ns_(services::wall_clock_ns()),
       dds_(std::make_unique<services::DdsParticipant>(rig, qos_file, "ehsctl")) {
   commands_ = dds_->publisher<msg::ModeCommand>(topics::kModeCommand, TopicKind::kCommand);
   status_ = dds_->subscribe<msg::SupervisorStatus>(
@@ -32,7 +35,7 @@ DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string
       [this](const msg::SupervisorStatus& m, std::int64_t) {
         std::lock_guard<std::mutex> lock(mu_);
         // The durable history arrives oldest first; keep the newest.
-        ++status_samples_;
+        if (m.publish_time_ns() >= created_ns_) live_status_ = true;
         if (!snap_.status || m.publish_time_ns() >= snap_.status->publish_time_ns()) snap_.status = m;
       });
   acks_ = dds_->subscribe<msg::ModeAck>(
@@ -85,19 +88,18 @@ bool DashboardClient::wait_for_supervisor(std::chrono::milliseconds timeout) {
     if (std::chrono::steady_clock::now() >= deadline) return false;
     std::this_thread::sleep_for(kWaitStep);
   }
-  // A late joiner receives the durable history (several statuses) one sample
-  // at a time: wait until it has drained, so the newest status is the one shown.
-  const auto drain_deadline = std::chrono::steady_clock::now() + kHistoryDrainMax;
-  std::uint64_t seen = 0;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    seen = status_samples_;
-  }
-  while (std::chrono::steady_clock::now() < drain_deadline) {
-    std::this_thread::sleep_for(kHistoryQuiet);
-    std::lock_guard<std::mutex> lock(mu_);
-    if (status_samples_ == seen) break;
-    seen = status_samples_;
+  // A late joiner first receives the durable history (up to 16 statuses, the
+  // newest of which can be older than the last command a previous ehsctl
+  // sent): wait for a status published after this client started, so what
+  // is shown is the supervisor's current state. (Draining the history "until
+  // quiet" showed a stale status on a loaded machine.)
+  const auto live_deadline = std::chrono::steady_clock::now() + kLiveStatusMax;
+  while (std::chrono::steady_clock::now() < live_deadline) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (live_status_) break;
+    }
+    std::this_thread::sleep_for(kWaitStep);
   }
   return true;
 }

@@ -23,7 +23,8 @@ class DashboardClient {
   DashboardClient(const config::RigConfig& rig, const std::string& qos_file, bool loop_topics);
   ~DashboardClient();
 
-  // Waits until the supervisor's durable status arrived (it exists) or the timeout.
+  // Waits until the supervisor's status arrived (it exists) or the timeout,
+  // then until a status published after this client started (see the .cpp).
   bool wait_for_supervisor(std::chrono::milliseconds timeout);
   Snapshot snapshot() const;
 
@@ -34,11 +35,13 @@ class DashboardClient {
 
  private:
   mutable std::mutex mu_;
-  std::uint64_t status_samples_ = 0;  // statuses received, guarded by mu_
+  // A status published after created_ns_ arrived (guarded by mu_).
+  bool live_status_ = false;
   Snapshot snap_;
   std::optional<msg::ModeAck> ack_;
   std::uint64_t awaited_id_ = 0;
   std::string client_;
+  std::int64_t created_ns_;  // wall clock, ns (services/timing/wall_clock.h)
   std::unique_ptr<services::DdsParticipant> dds_;
   std::unique_ptr<services::Publisher<msg::ModeCommand>> commands_;
   std::unique_ptr<services::Subscription> status_;

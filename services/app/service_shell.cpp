@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "config/config_loader.h"
+#include "services/app/cpu_wakeup_latency.h"
 #include "services/app/rig_config.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/conversions.h"
@@ -258,6 +259,11 @@ int service_main(const char* name, int argc, char** argv, bool with_trace, bool 
   }
   try {
     apply_realtime_priority(c.rig, name);
+    const CpuWakeupLatencyRequest wakeup(c.rig.cpu_wakeup_latency_us());
+    if (!wakeup.error().empty()) {
+      log_line(name, "CPU wake-up latency request refused (" + wakeup.error() +
+                         "); idle CPUs keep their default states");
+    }
     return service(o, c);
   } catch (const DdsError& e) {
     log_line(name, std::string("DDS: ") + e.what());

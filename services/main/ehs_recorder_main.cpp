@@ -54,7 +54,10 @@ struct RecorderOptions {
 int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const RecorderOptions& ro,
                  recording::RecordWriter& writer) {
   recorder::RecorderNode node(writer);
-  DdsParticipant dds(c.rig, c.qos_file, kName);
+  // The recorder joins on its own transport (ehs_rig.proto, recorder_transport).
+  config::RigConfig rig = c.rig;
+  rig.set_transport(c.rig.recorder_transport());
+  DdsParticipant dds(rig, c.qos_file, kName);
   ServiceReporter report(dds, kName);
   std::vector<std::unique_ptr<Subscription>> subs;
   // Matched writers per loop topic (DDS threads write, the loop below reads).
