@@ -142,6 +142,21 @@ recording::SupervisorStatus to_record(const msg::SupervisorStatus& m) {
   r.set_commands_limited(m.commands_limited());
   r.set_safe_commands(m.safe_commands());
   r.set_fault_reason(m.fault_reason().to_string());
+  r.set_mode_reason(m.mode_reason().to_string());
+  r.set_law_switches(m.law_switches());
+  r.set_reset_estimates(m.reset_estimates());
+  r.set_consecutive_misses(m.consecutive_misses());
+  r.set_missed_requests(m.missed_requests());
+  r.set_held_commands(m.held_commands());
+  r.set_rejected_non_finite(m.rejected_non_finite());
+  r.set_rejected_out_of_range(m.rejected_out_of_range());
+  r.set_rejected_other(m.rejected_other());
+  r.set_stroke_limited(m.stroke_limited());
+  r.set_pressure_limited(m.pressure_limited());
+  r.set_commands_accepted(m.commands_accepted());
+  r.set_commands_rejected(m.commands_rejected());
+  r.set_faults_latched(m.faults_latched());
+  r.set_fault_history(m.fault_history().to_string());
   return r;
 }
 
@@ -153,6 +168,7 @@ recording::ModeCommand to_record(const msg::ModeCommand& m, double t) {
   r.set_client(m.client().to_string());
   r.set_command(static_cast<recording::ModeCommandKind>(m.command()));
   r.set_law(law_text(m.law()));
+  r.set_reset_estimates(m.reset_estimates());
   return r;
 }
 
@@ -189,6 +205,7 @@ recording::TimingStats to_record(const msg::TimingStats& m, double t) {
   r.set_latency_p99_us(m.latency_p99_us());
   r.set_latency_p999_us(m.latency_p999_us());
   r.set_latency_max_us(m.latency_max_us());
+  r.set_rejected(m.rejected());
   return r;
 }
 
@@ -255,6 +272,21 @@ msg::SupervisorStatus to_msg(const recording::SupervisorStatus& r) {
   m.commands_limited(r.commands_limited());
   m.safe_commands(r.safe_commands());
   m.fault_reason(r.fault_reason());
+  m.mode_reason(r.mode_reason());
+  m.law_switches(r.law_switches());
+  m.reset_estimates(r.reset_estimates());
+  m.consecutive_misses(r.consecutive_misses());
+  m.missed_requests(r.missed_requests());
+  m.held_commands(r.held_commands());
+  m.rejected_non_finite(r.rejected_non_finite());
+  m.rejected_out_of_range(r.rejected_out_of_range());
+  m.rejected_other(r.rejected_other());
+  m.stroke_limited(r.stroke_limited());
+  m.pressure_limited(r.pressure_limited());
+  m.commands_accepted(r.commands_accepted());
+  m.commands_rejected(r.commands_rejected());
+  m.faults_latched(r.faults_latched());
+  m.fault_history(r.fault_history());
   return m;
 }
 
@@ -265,6 +297,7 @@ msg::ModeCommand to_msg(const recording::ModeCommand& r) {
   m.command(static_cast<msg::ModeCommandKind>(r.command()));
   m.law(law_of(r.law()));
   m.publish_time_ns(r.publish_time_ns());
+  m.reset_estimates(r.reset_estimates());
   return m;
 }
 
@@ -299,6 +332,7 @@ msg::TimingStats to_msg(const recording::TimingStats& r) {
   m.latency_p99_us(r.latency_p99_us());
   m.latency_p999_us(r.latency_p999_us());
   m.latency_max_us(r.latency_max_us());
+  m.rejected(r.rejected());
   return m;
 }
 

@@ -85,6 +85,21 @@ msg::SupervisorStatus status(msg::SupervisorMode mode) {
   m.commands_limited(3);
   m.safe_commands(2);
   m.fault_reason("valve request missing for 3 samples at t = 0.042 s");
+  m.mode_reason("controller lost at t=0.042 s");
+  m.reset_estimates(true);
+  m.law_switches(101);
+  m.consecutive_misses(102);
+  m.missed_requests(103);
+  m.held_commands(104);
+  m.rejected_non_finite(105);
+  m.rejected_out_of_range(106);
+  m.rejected_other(107);
+  m.stroke_limited(108);
+  m.pressure_limited(109);
+  m.commands_accepted(110);
+  m.commands_rejected(111);
+  m.faults_latched(112);
+  m.fault_history("t=0.042 s controller lost\n");
   return m;
 }
 
@@ -182,6 +197,23 @@ TEST(RecorderConvert, StatusUsesItsOwnSampleStampAndRoundTrips) {
   EXPECT_EQ(b.commands_limited(), m.commands_limited());
   EXPECT_EQ(b.safe_commands(), m.safe_commands());
   EXPECT_EQ(b.fault_reason().to_string(), m.fault_reason().to_string());
+  // The mode machine's view (issue 4) is recorded too, field for field.
+  EXPECT_EQ(b.mode_reason().to_string(), m.mode_reason().to_string());
+  EXPECT_EQ(b.reset_estimates(), m.reset_estimates());
+  EXPECT_EQ(b.law_switches(), m.law_switches());
+  EXPECT_EQ(b.consecutive_misses(), m.consecutive_misses());
+  EXPECT_EQ(b.missed_requests(), m.missed_requests());
+  EXPECT_EQ(b.held_commands(), m.held_commands());
+  EXPECT_EQ(b.rejected_non_finite(), m.rejected_non_finite());
+  EXPECT_EQ(b.rejected_out_of_range(), m.rejected_out_of_range());
+  EXPECT_EQ(b.rejected_other(), m.rejected_other());
+  EXPECT_EQ(b.stroke_limited(), m.stroke_limited());
+  EXPECT_EQ(b.pressure_limited(), m.pressure_limited());
+  EXPECT_EQ(b.commands_accepted(), m.commands_accepted());
+  EXPECT_EQ(b.commands_rejected(), m.commands_rejected());
+  EXPECT_EQ(b.faults_latched(), m.faults_latched());
+  EXPECT_EQ(b.fault_history().to_string(), m.fault_history().to_string());
+  EXPECT_EQ(r.faults_latched(), 112u);
 }
 
 TEST(RecorderConvert, ControlTopicsGetThePlantTimeTheCallerPasses) {
@@ -191,6 +223,7 @@ TEST(RecorderConvert, ControlTopicsGetThePlantTimeTheCallerPasses) {
   c.command(msg::MODE_CMD_SWITCH_LAW);
   c.law(msg::LAW_PID);
   c.publish_time_ns(555);
+  c.reset_estimates(true);
   const recording::ModeCommand rc = to_record(c, 1.5);
   EXPECT_EQ(rc.t(), 1.5);
   EXPECT_EQ(rc.command(), recording::CMD_SWITCH_LAW);
@@ -201,6 +234,7 @@ TEST(RecorderConvert, ControlTopicsGetThePlantTimeTheCallerPasses) {
   EXPECT_EQ(cb.command(), msg::MODE_CMD_SWITCH_LAW);
   EXPECT_EQ(cb.law(), msg::LAW_PID);
   EXPECT_EQ(cb.publish_time_ns(), 555);
+  EXPECT_TRUE(cb.reset_estimates());
 
   msg::ModeAck a;
   a.request_id(99);
@@ -238,6 +272,7 @@ TEST(RecorderConvert, ControlTopicsGetThePlantTimeTheCallerPasses) {
   t.latency_p99_us(13.5);
   t.latency_p999_us(14.5);
   t.latency_max_us(15.5);
+  t.rejected(16);
   const recording::TimingStats rt = to_record(t, 2.0);
   EXPECT_EQ(rt.t(), 2.0);
   const msg::TimingStats tb = to_msg(rt);
@@ -258,6 +293,7 @@ TEST(RecorderConvert, ControlTopicsGetThePlantTimeTheCallerPasses) {
   EXPECT_EQ(tb.latency_p50_us(), 12.5);
   EXPECT_EQ(tb.latency_p99_us(), 13.5);
   EXPECT_EQ(tb.latency_p999_us(), 14.5);
+  EXPECT_EQ(tb.rejected(), 16u);
   EXPECT_EQ(tb.latency_max_us(), 15.5);
 
   msg::ServiceState s;
