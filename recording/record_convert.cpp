@@ -5,9 +5,13 @@
 
 namespace ehs::recording {
 
-SensorSample to_record(const plant::SensorSample& s, std::int64_t origin_time_ns,
-                       std::int64_t publish_time_ns) {
-  SensorSample r;
+namespace {
+
+// Sensor samples and filtered states share their layout (seq, t, x1, x2, p1,
+// p2) in the core types and in the records.
+template <class Rec, class State>
+Rec state_record(const State& s, std::int64_t origin_time_ns, std::int64_t publish_time_ns) {
+  Rec r;
   r.set_seq(s.seq);
   r.set_t(s.t);
   r.set_origin_time_ns(origin_time_ns);
@@ -19,8 +23,9 @@ SensorSample to_record(const plant::SensorSample& s, std::int64_t origin_time_ns
   return r;
 }
 
-plant::SensorSample from_record(const SensorSample& r) {
-  plant::SensorSample s;
+template <class State, class Rec>
+State state_of(const Rec& r) {
+  State s;
   s.seq = r.seq();
   s.t = r.t();
   s.x1 = r.x1();
@@ -29,30 +34,31 @@ plant::SensorSample from_record(const SensorSample& r) {
   s.p2 = r.p2();
   return s;
 }
+
+// One Record holding a copy of r in the oneof field `mutable_field` returns.
+template <class Rec>
+Record wrap(const Rec& r, Rec* (Record::*mutable_field)()) {
+  Record rec;
+  *(rec.*mutable_field)() = r;
+  return rec;
+}
+
+}  // namespace
+
+SensorSample to_record(const plant::SensorSample& s, std::int64_t origin_time_ns,
+                       std::int64_t publish_time_ns) {
+  return state_record<SensorSample>(s, origin_time_ns, publish_time_ns);
+}
+
+plant::SensorSample from_record(const SensorSample& r) { return state_of<plant::SensorSample>(r); }
 
 FilteredState to_record(const control::FilteredState& s, std::int64_t origin_time_ns,
                         std::int64_t publish_time_ns) {
-  FilteredState r;
-  r.set_seq(s.seq);
-  r.set_t(s.t);
-  r.set_origin_time_ns(origin_time_ns);
-  r.set_publish_time_ns(publish_time_ns);
-  r.set_x1(s.x1);
-  r.set_x2(s.x2);
-  r.set_p1(s.p1);
-  r.set_p2(s.p2);
-  return r;
+  return state_record<FilteredState>(s, origin_time_ns, publish_time_ns);
 }
 
 control::FilteredState from_record(const FilteredState& r) {
-  control::FilteredState s;
-  s.seq = r.seq();
-  s.t = r.t();
-  s.x1 = r.x1();
-  s.x2 = r.x2();
-  s.p1 = r.p1();
-  s.p2 = r.p2();
-  return s;
+  return state_of<control::FilteredState>(r);
 }
 
 ValveRequest to_record(std::uint64_t seq, double t, std::int64_t origin_time_ns,
@@ -112,55 +118,15 @@ control::ControlOutput control_output_of(const ValveRequest& r) {
   return out;
 }
 
-Record make_record(const SensorSample& r) {
-  Record rec;
-  *rec.mutable_sensor() = r;
-  return rec;
-}
-Record make_record(const FilteredState& r) {
-  Record rec;
-  *rec.mutable_filtered() = r;
-  return rec;
-}
-Record make_record(const ValveRequest& r) {
-  Record rec;
-  *rec.mutable_request() = r;
-  return rec;
-}
-Record make_record(const ValveCommand& r) {
-  Record rec;
-  *rec.mutable_command() = r;
-  return rec;
-}
-Record make_record(const ModeCommand& r) {
-  Record rec;
-  *rec.mutable_mode_command() = r;
-  return rec;
-}
-Record make_record(const ModeAck& r) {
-  Record rec;
-  *rec.mutable_mode_ack() = r;
-  return rec;
-}
-Record make_record(const SupervisorStatus& r) {
-  Record rec;
-  *rec.mutable_status() = r;
-  return rec;
-}
-Record make_record(const TimingStats& r) {
-  Record rec;
-  *rec.mutable_timing() = r;
-  return rec;
-}
-Record make_record(const ServiceState& r) {
-  Record rec;
-  *rec.mutable_service_state() = r;
-  return rec;
-}
-Record make_record(const GroundTruth& r) {
-  Record rec;
-  *rec.mutable_truth() = r;
-  return rec;
-}
+Record make_record(const SensorSample& r) { return wrap(r, &Record::mutable_sensor); }
+Record make_record(const FilteredState& r) { return wrap(r, &Record::mutable_filtered); }
+Record make_record(const ValveRequest& r) { return wrap(r, &Record::mutable_request); }
+Record make_record(const ValveCommand& r) { return wrap(r, &Record::mutable_command); }
+Record make_record(const ModeCommand& r) { return wrap(r, &Record::mutable_mode_command); }
+Record make_record(const ModeAck& r) { return wrap(r, &Record::mutable_mode_ack); }
+Record make_record(const SupervisorStatus& r) { return wrap(r, &Record::mutable_status); }
+Record make_record(const TimingStats& r) { return wrap(r, &Record::mutable_timing); }
+Record make_record(const ServiceState& r) { return wrap(r, &Record::mutable_service_state); }
+Record make_record(const GroundTruth& r) { return wrap(r, &Record::mutable_truth); }
 
 }  // namespace ehs::recording
