@@ -26,8 +26,13 @@
 #
 # Lifecycle: the plant runs the scenario and exits 0 when it is complete; the
 # other services run until stopped. restart: on-failure brings back a service
-# that crashed or timed out waiting for its peers (exit 3), never one that
-# finished or was stopped; the supervisor then starts again in its safe state.
+# that crashed, timed out waiting for its peers (exit 3) or was cut off the
+# network (exit 5: every loop input and output unmatched for the rig file's
+# exit_when_cut_off_s, so a fresh DDS participant replaces one that `docker
+# network connect` would never get rediscovered), never one that finished or
+# was stopped. A supervisor brought back into the running loop starts in
+# STANDBY ("joined a running loop"), valve null, until `ehsctl arm` and
+# `ehsctl start`.
 
 x-ehs-service: &ehs-service
   image: ${EHS_IMAGE:-ehs-rig:latest}

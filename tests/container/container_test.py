@@ -13,9 +13,12 @@
       ehs-sim's in-process run in the same image bit for bit.
   container_test.py kill-controller | disconnect | restart --source-dir DIR
       real time over UDP (rig/realtime_udp_container.pbtxt): the controller
-      container is killed / cut off the network and reconnected / crashed and
-      brought back by the restart policy; the supervisor's safe state, its log,
-      the health checks and the plant's record say what happened.
+      container is killed / cut off the network and reconnected (it leaves
+      by itself, exit_when_cut_off_s, and its restart policy brings a fresh
+      participant back) / crashed and brought back by the restart policy, then
+      the supervisor crashes and comes back in STANDBY until arm and start;
+      the supervisor's safe state, its log, ehsctl status, the health checks
+      and the plant's record say what happened.
   Every one of them tears down and checks that no container, network or
   volume of its compose project is left.
 
@@ -25,6 +28,7 @@ Environment: EHS_CONTAINER_TESTS=0 skips them all; EHS_DOCKER_BUILD_NETWORK
 bounds the image build (seconds, default 1500).
 """
 
+import json
 import os
 import re
 import shutil
@@ -50,7 +54,16 @@ RECOVER_TIMEOUT_S = 40       # restart policy + rejoin + a stats period
 REALTIME_END_TIMEOUT_S = 120  # the 20 s scenario, plus start-up
 POLL_S = 0.5
 RECOVERY_SCENARIO_S = 90     # plant time for fault + recovery + a tail to check
-REJOIN_TIMEOUT_S = 10
+RESTART_SCENARIO_S = 150     # two crashes, two recoveries (ehsctl runs take 5-20 s each) and a tail
+# Cut off: participant lease (3 s) + exit_when_cut_off_s (5 s) of the rig file,
+# then the restart policy; bounded with room for a busy host.
+CUT_OFF_RESTART_TIMEOUT_S = 40
+# A controller that restarted while still disconnected only rejoins after its
+# startup_timeout_s (30 s) and one more restart.
+REJOIN_HEALTHY_TIMEOUT_S = 80
+STANDBY_HOLD_S = 3           # a restarted supervisor must stay STANDBY this long untouched
+MIN_SUPERVISOR_GAP = 500     # samples without any fresh command: the supervisor was gone
+EXIT_CUT_OFF = 5             # services/app/service_shell.h kExitCutOff
 TAIL_SAMPLES = 1000
 KILL_SCENARIO_S = 40
 # Busy shared host (load 7 on 2 cores): 100 requests in a row went missing
@@ -293,6 +306,14 @@ class Rig:
               res.returncode, " | ".join(res.stdout.strip().splitlines()[-3:])))
         return res
 
+    def ehsctl_status(self):
+        """`ehsctl --json status` as a dict (the last JSON line it printed)."""
+        res = self.ehsctl("--json", "status")
+        lines = [l for l in res.stdout.splitlines() if l.startswith("{")]
+        if not lines:
+            raise h.Failure("ehsctl --json status printed no JSON:\n" + res.stdout)
+        return json.loads(lines[-1])
+
     def operate(self):
         """Clears the latched fault and runs again: reset, arm, start."""
         for cmd in ("reset", "arm", "start"):
@@ -425,22 +446,6 @@ def test_kill_controller(args):
         h.log("plant held on the null safe command to the end (%d samples)" % len(plant))
 
 
-def rejoin_controller(rig, ctl):
-    """Waits for the reconnected controller to be fed again. Known limit: a
-    Fast DDS 2.9 participant keeps the multicast membership and sockets of the
-    interface it had at creation, and after `network connect` it was not
-    rediscovered; then it is restarted (what an operator would do)."""
-    try:
-        rig.wait_healthy(("controller",), REJOIN_TIMEOUT_S)
-        return True
-    except h.Failure:
-        h.log("[%s] %s: KNOWN LIMIT: the reconnected controller did not rejoin within %ds; "
-              "docker restart controller" % (rig.project, rig.stamp(), REJOIN_TIMEOUT_S))
-        h.run(["docker", "restart", "--time", "5", ctl], RUN_TIMEOUT_S)
-        rig.wait_healthy(("controller",), RECOVER_TIMEOUT_S)
-        return False
-
-
 def request_misses(sup_log):
     found = re.findall(r"ehs/valve_request @ ehs-supervisor: .*?watchdog misses (\d+)", sup_log)
     return int(found[-1]) if found else 0
@@ -452,6 +457,7 @@ def test_disconnect(args):
         rig = realtime_rig(t, args, "disconnect", 63, RECOVERY_SCENARIO_S)
         net = "%s_rig" % rig.project
         ctl = rig.cid("controller")
+        restarts_before = rig.status("controller")[2]
         h.run(["docker", "network", "disconnect", net, ctl], h.ENGINE_TIMEOUT_S)
         h.log("[%s] %s: controller disconnected" % (rig.project, rig.stamp()))
         rig.wait("supervisor in its latched safe state", lambda: safe_state_line(rig) is not None,
@@ -459,9 +465,25 @@ def test_disconnect(args):
         h.log("supervisor: %s" % safe_state_line(rig))
         rig.wait("controller unhealthy (cut off)",
                  lambda: rig.health("controller") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
+        restarts_at_connect = rig.status("controller")[2]
         h.run(["docker", "network", "connect", net, ctl], h.ENGINE_TIMEOUT_S)
-        h.log("[%s] %s: controller reconnected" % (rig.project, rig.stamp()))
-        rejoined = rejoin_controller(rig, ctl)
+        h.log("[%s] %s: controller reconnected (restarts so far: %d)"
+              % (rig.project, rig.stamp(), restarts_at_connect - restarts_before))
+        # The old participant is not rediscovered (Fast DDS 2.9 keeps the
+        # interface it had at creation); the controller sees every input and
+        # output unmatched, leaves with code 5 after exit_when_cut_off_s, and
+        # restart: on-failure starts a fresh participant that joins. No manual
+        # restart.
+        rig.wait("controller restarted by its policy after the cut-off",
+                 lambda: rig.status("controller")[2] > restarts_before, CUT_OFF_RESTART_TIMEOUT_S)
+        ctl_log = rig.logs("controller")
+        cut_lines = [l for l in ctl_log.splitlines() if "(network cut?)" in l]
+        if not cut_lines or ("exiting with code %d" % EXIT_CUT_OFF) not in cut_lines[0]:
+            rig.dump()
+            raise h.Failure("the controller did not say it left because it was cut off:\n"
+                            + "\n".join(ctl_log.splitlines()[-20:]))
+        h.log("controller: %s" % cut_lines[0].strip())
+        rig.wait_healthy(("controller",), REJOIN_HEALTHY_TIMEOUT_S)
         status = rig.ehsctl("status").stdout
         if "FAULT" not in status:
             raise h.Failure("the reconnect alone left the latch: ehsctl status says\n" + status)
@@ -469,8 +491,8 @@ def test_disconnect(args):
         rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
         plant = finish_and_read(rig)
         misses = request_misses(rig.logs("supervisor"))
-        h.log("supervisor counted %d request misses; controller rejoined by itself: %s"
-              % (misses, rejoined))
+        h.log("supervisor counted %d request misses; controller restarted %d time(s) by its "
+              "policy" % (misses, rig.status("controller")[2] - restarts_before))
         if misses == 0:
             raise h.Failure("supervisor counted no request misses")
         last = sources_after(plant, int(plant[-1]["k"]) - TAIL_SAMPLES)
@@ -482,7 +504,7 @@ def test_disconnect(args):
 def test_restart(args):
     h.require_engine()
     with h.TestRun("restart") as t:
-        rig = realtime_rig(t, args, "restart", 64, RECOVERY_SCENARIO_S)
+        rig = realtime_rig(t, args, "restart", 64, RESTART_SCENARIO_S)
         pid = rig.inspect("controller", "{{.State.Pid}}")
         os.kill(int(pid), 9)  # a crash, not a docker stop: the restart policy applies
         h.log("[%s] %s: controller (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
@@ -498,20 +520,70 @@ def test_restart(args):
         rig.operate()
         rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
 
-        # The supervisor itself crashes: what mode does it come back in?
+        # The supervisor itself crashes: it comes back in STANDBY (it joined a
+        # running loop) and drives nothing until an operator arms and starts it.
+        before = rig.ehsctl_status()
+        if before["mode"] != "RUNNING":
+            raise h.Failure("supervisor not RUNNING before its crash: %s" % before)
         pid = rig.inspect("supervisor", "{{.State.Pid}}")
         os.kill(int(pid), 9)
         h.log("[%s] %s: supervisor (host pid %s) killed by SIGKILL" % (rig.project, rig.stamp(), pid))
         rig.wait("supervisor restarted by its policy",
                  lambda: rig.status("supervisor")[2] >= 1, RECOVER_TIMEOUT_S)
         rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
-        status = rig.ehsctl("status").stdout
-        h.log("restarted supervisor: %s" % " | ".join(status.strip().splitlines()[:3]))
+        after = rig.ehsctl_status()
+        if after["mode"] != "STANDBY" or "joined a running loop" not in after["mode_reason"]:
+            raise h.Failure("restarted supervisor is not waiting in STANDBY: %s" % after)
+        h.log("restarted supervisor: %s, since: %s" % (after["mode"], after["mode_reason"]))
+        time.sleep(STANDBY_HOLD_S)  # fed with requests all along: an auto-run would show now
+        held = rig.ehsctl_status()
+        if held["mode"] != "STANDBY" or held["commands_forwarded"] != 0:
+            raise h.Failure("restarted supervisor left STANDBY without an operator: %s" % held)
+        k_standby = held["last_sample_seq"]
+        sup_log = rig.logs("supervisor")
+        if "mode STANDBY: joined a running loop" not in sup_log:
+            raise h.Failure("supervisor log does not say it joined a running loop:\n"
+                            + "\n".join(sup_log.splitlines()[-10:]))
+        for cmd in ("arm", "start"):
+            rig.ehsctl(cmd)
+        rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
         plant = finish_and_read(rig)
+
+        gap = first_gap(plant, before["last_sample_seq"], MIN_SUPERVISOR_GAP)
+        if gap is None:
+            raise h.Failure("no gap of %d samples without commands after sample %d: where was "
+                            "the supervisor crash?" % (MIN_SUPERVISOR_GAP, before["last_sample_seq"]))
+        window = [r for r in plant if gap <= int(r["k"]) <= k_standby]
+        fresh = [r for r in window if r["fresh"] == "1"]
+        from_request = [r for r in fresh if int(r["source"]) == SOURCE_REQUEST]
+        h.log("samples %d-%d (supervisor gone, then STANDBY): %d commands answered, %d from "
+              "requests" % (gap, k_standby, len(fresh), len(from_request)))
+        if from_request:
+            raise h.Failure("a request reached the plant before arm and start: sample %s"
+                            % from_request[0]["k"])
+        if not fresh:
+            raise h.Failure("the restarted supervisor answered no sample before arm and start")
         last = sources_after(plant, int(plant[-1]["k"]) - TAIL_SAMPLES)
         h.log("plant's last %d commands by source: %s" % (TAIL_SAMPLES, last))
         if last.get(SOURCE_REQUEST, 0) == 0:
             raise h.Failure("the rig did not recover: no request reached the plant at the end")
+
+
+def first_gap(plant, k_from, min_len):
+    """First sample from k_from on that starts min_len samples in a row
+    without a fresh command (the supervisor was gone), or None."""
+    start = None
+    for r in plant:
+        k = int(r["k"])
+        if k < k_from:
+            continue
+        if r["fresh"] == "1":
+            start = None
+            continue
+        start = k if start is None else start
+        if k - start + 1 >= min_len:
+            return start
+    return None
 
 
 TESTS = {"image": test_image, "compose-config": test_compose_config, "nominal": test_nominal,
