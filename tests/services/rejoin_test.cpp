@@ -289,31 +289,41 @@ struct FakeReader final : Subscription {
   int n = 0;
   int matched_writers() const override { return n; }
 };
-struct FakeWriter final : Publisher<msg::ValveRequest> {
-  int n = 0;
-  void publish(const msg::ValveRequest&) override {}
-  int matched_readers() const override { return n; }
-};
-
+// The in-memory twin's writer: its matched readers are its subscribers.
 TEST(CutOffWatch, ReadsTheMatchesAndSaysWhyOnce) {
   config::RigTiming timing;
   timing.set_exit_when_cut_off_s(5.0);
   CutOffWatch watch(timing, "ehs-test");
+  InMemoryBus bus;
   FakeReader in;
-  FakeWriter out;
   watch.input(in);
-  watch.output(out);
+  watch.output(bus.publisher<msg::ValveRequest>(topics::kValveRequest));
   in.n = 1;
-  out.n = 1;
   EXPECT_TRUE(watch.ok(0));
   in.n = 0;
-  out.n = 0;
   EXPECT_TRUE(watch.ok(1 * kSecond));
   EXPECT_TRUE(watch.ok(6 * kSecond));
   EXPECT_TRUE(watch.what().empty());
   EXPECT_FALSE(watch.ok(6 * kSecond + 1));
   EXPECT_EQ(watch.what(), "every input and output has been unmatched for 5.0 s (network cut?)");
   EXPECT_FALSE(watch.ok(7 * kSecond));
+}
+
+TEST(CutOffWatch, AReaderOfTheOutputKeepsTheServiceIn) {
+  config::RigTiming timing;
+  timing.set_exit_when_cut_off_s(5.0);
+  CutOffWatch watch(timing, "ehs-test");
+  InMemoryBus bus;
+  bus.subscribe<msg::ValveRequest>(topics::kValveRequest,
+                                   [](const msg::ValveRequest&, std::int64_t) {});
+  FakeReader in;
+  watch.input(in);
+  watch.output(bus.publisher<msg::ValveRequest>(topics::kValveRequest));
+  in.n = 1;
+  EXPECT_TRUE(watch.ok(0));
+  in.n = 0;
+  EXPECT_TRUE(watch.ok(100 * kSecond));
+  EXPECT_TRUE(watch.what().empty());
 }
 
 TEST(CutOffWatch, TheDefaultNeverExits) {
