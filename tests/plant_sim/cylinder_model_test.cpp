@@ -1,6 +1,7 @@
 // The state derivative of plant_sim/cylinder_model.h: eq. (1)-(4) of the model
 // document and its behaviour at the physical limits.
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -176,6 +177,54 @@ TEST(CylinderModel, ValveLagIsASecondOrderFilterOfU) {
   // The flows see the spool, not u.
   PlantState s0 = p.initial;  // spool at 0: no flow whatever u is
   EXPECT_EQ(derivatives(p, s0, 10.0, 0.0).p1, derivatives(p, s0, -10.0, 0.0).p1);
+}
+
+// derivative_and_stage() forms the RK4 stage state in a rearranged order for
+// speed (cylinder_model.h); it must be base + a*derivative to rounding, inside
+// the pressure range and past its bounds (where a held pressure stays at base),
+// at the end stops, with the lag on and off.
+TEST(CylinderModel, StageStateIsBasePlusScaledDerivative) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> pos(-0.26, 0.26), vel(-0.5, 0.5), pr(-0.5e6, 10.5e6),
+      cur(-10.0, 10.0), rate(-2000.0, 2000.0), step(0.0, 1e-4);
+  for (bool lag : {false, true}) {
+    const PlantParameters p = nominal(lag);
+    for (int i = 0; i < 20000; ++i) {
+      PlantState s;
+      s.x1 = std::clamp(pos(rng), -p.x_max, p.x_max);  // the stops hold x1 inside
+      s.x2 = vel(rng);
+      s.p1 = pr(rng);
+      s.p2 = pr(rng);
+      s.spool_ma = cur(rng);
+      s.spool_rate_ma_per_s = rate(rng);
+      PlantState base = s;
+      base.p1 = pr(rng);
+      base.p2 = pr(rng);
+      const double u = cur(rng);
+      const double a = step(rng);
+      PlantState stage;
+      const PlantDerivative d =
+          lag ? derivative_and_stage<true>(p, s, u, 1000.0, base, a, &stage)
+              : derivative_and_stage<false>(p, s, u, 1000.0, base, a, &stage);
+      const PlantDerivative ref = derivatives(p, s, u, 1000.0);
+      EXPECT_EQ(d.p1, ref.p1) << i;
+      EXPECT_EQ(d.x2, ref.x2) << i;
+      // Rounding of a handful of operations on terms up to |base| + a*|rate terms|.
+      const double tol = 1e-14 * (std::fabs(base.p1) + std::fabs(base.p2) + 1e-4 * 1e10);
+      EXPECT_NEAR(stage.p1, base.p1 + a * d.p1, tol) << i;
+      EXPECT_NEAR(stage.p2, base.p2 + a * d.p2, tol) << i;
+      if (d.p1 == 0.0) {
+        EXPECT_EQ(stage.p1, base.p1) << i;
+      }
+      if (d.p2 == 0.0) {
+        EXPECT_EQ(stage.p2, base.p2) << i;
+      }
+      EXPECT_EQ(stage.x1, base.x1 + a * d.x1) << i;
+      EXPECT_EQ(stage.x2, base.x2 + a * d.x2) << i;
+      EXPECT_EQ(stage.spool_ma, base.spool_ma + a * d.spool_ma) << i;
+      EXPECT_EQ(stage.spool_rate_ma_per_s, base.spool_rate_ma_per_s + a * d.spool_rate) << i;
+    }
+  }
 }
 
 }  // namespace
