@@ -55,7 +55,8 @@ inline ValveRoots valve_roots(const PlantParameters& p, double p1, double p2, do
 // memory, on the integrator's critical chain.
 inline ValveRoots valve_roots_inside(const PlantParameters& p, double p1, double p2, double xv) {
   const bool extending = xv >= 0.0;
-  return {std::sqrt(extending ? p.ps - p1 : p1 - p.pr), std::sqrt(extending ? p2 - p.pr : p.ps - p2)};
+  return {std::sqrt(extending ? p.ps - p1 : p1 - p.pr),
+          std::sqrt(extending ? p2 - p.pr : p.ps - p2)};
 }
 
 // The valve opening the flows see: the spool state with the lag, else u itself.
@@ -79,9 +80,9 @@ inline double valve_opening(const PlantParameters& p, const PlantState& s, doubl
 // last bits only. Always inlined: called four times per RK4 step, and a call
 // would spill the whole state to memory on the critical chain.
 template <bool kLag>
-[[gnu::always_inline]] inline PlantDerivative derivative_and_stage(const PlantParameters& p, const PlantState& s,
-                                            double u_ma, double fl_n, const PlantState& base,
-                                            double a, PlantState* stage) {
+[[gnu::always_inline]] inline PlantDerivative derivative_and_stage(
+    const PlantParameters& p, const PlantState& s, double u_ma, double fl_n,
+    const PlantState& base, double a, PlantState* stage) {
   const double xv = kLag ? s.spool_ma : u_ma;
   // Forces and leakage see the pressures clamped to [Pr, Ps]; a pressure at a
   // bound is rare, so the clamp is a branch, not a min/max on every stage.

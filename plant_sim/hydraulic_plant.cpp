@@ -86,9 +86,10 @@ inline void enforce_limits(const PlantParameters& p, PlantState* s) {
 // the result s + h/6 (k1 + 2 k2 + 2 k3) + h/6 k4. Always inlined into the
 // sub-step loop, where the state then stays in registers.
 template <bool kLag, bool kSines>
-[[gnu::always_inline]] inline PlantState rk4(const PlantParameters& p, const LoadForce& load, const PlantState& s,
-                      double u_ma, double t, double h, double f_steps, double f_smooth0,
-                      double* f_smooth1) {
+[[gnu::always_inline]] inline PlantState rk4(const PlantParameters& p, const LoadForce& load,
+                                             const PlantState& s, double u_ma, double t,
+                                             double h, double f_steps, double f_smooth0,
+                                             double* f_smooth1) {
   const double half = 0.5 * h;
   const double w = h / 6.0;
   const double f_smooth_mid = kSines ? load.smooth_at(t + half) : 0.0;
@@ -121,9 +122,10 @@ template <bool kLag, bool kSines>
 // zero, redone as two steps meeting at the crossing. Rare (a few sub-steps
 // per reversal), so kept out of line, away from the common path's registers.
 template <bool kLag, bool kSines>
-[[gnu::noinline]] PlantState rk4_split(const PlantParameters& p, const LoadForce& load, const PlantState& s,
-                     const PlantState& full, double u_ma, double t, double h, double f_steps,
-                     double f_smooth0, double* f_smooth1) {
+[[gnu::noinline]] PlantState rk4_split(const PlantParameters& p, const LoadForce& load,
+                                       const PlantState& s, const PlantState& full, double u_ma,
+                                       double t, double h, double f_steps, double f_smooth0,
+                                       double* f_smooth1) {
   const double tau = spool_zero_crossing(s, full, h);
   double f_smooth_tau = 0.0;
   const PlantState mid = rk4<kLag, kSines>(p, load, s, u_ma, t, tau, f_steps, f_smooth0,
