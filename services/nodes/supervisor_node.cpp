@@ -209,7 +209,8 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) 
     const supervisor::RunJoin join{*first_sample_t_, join_window_s_};
     if (start_ == SupervisorStart::kAutoRun && !join.from_start()) {
       // Joined a running loop: STANDBY now (the library's row), never auto-run.
-      sup_.auto_run(std::string(law_name(request_law_)), join);
+      // The law is not used by that row; the active one is always known.
+      sup_.auto_run(sup_.state().active_law, join);
       joined_late_ = true;
       publish_status_locked(now_ns);
     }
