@@ -88,6 +88,12 @@
     <!--
       State topics (supervisor status, mode acks, timing stats, service state):
       RELIABLE + TRANSIENT_LOCAL so a late client sees the current value at once.
+      Heartbeat every 100 ms instead of Fast DDS's 3 s: a sample lost on the
+      way (a full shared-memory port on a loaded host) is repaired, and
+      acknowledged, within one period; a stopping service waits for the
+      acknowledgement of its final reports (with 3 s that wait always ran
+      out). State topics travel without data-sharing
+      (services/pubsub/dds_participant.cpp says why).
     -->
     <data_writer profile_name="ehs_state_writer">
       <topic>
@@ -97,6 +103,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="ehs_state_reader">
       <topic>
@@ -117,6 +126,9 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
     <data_reader profile_name="ehs_command_reader">
       <topic>

@@ -20,6 +20,10 @@
 namespace ehs::services {
 namespace {
 
+// How long a stopping service waits for its final reports to be acknowledged
+// (returns as soon as every matched reader has them; a dead reader costs it).
+constexpr double kFinalReportAckWaitS = 1.0;
+
 std::atomic<bool> g_stop{false};
 std::string g_health_file;  // NOLINT: set once by service_main before any reporter
 
@@ -129,7 +133,15 @@ ServiceReporter::ServiceReporter(DdsParticipant& dds, std::string service)
   clear_health();  // a file left by an earlier run of this container says nothing
 }
 
-ServiceReporter::~ServiceReporter() { clear_health(); }
+ServiceReporter::~ServiceReporter() {
+  clear_health();
+  // The final timing report and lifecycle state are what ehs-rig and the
+  // recorder print and keep: give every reader the time to acknowledge them
+  // before the writers go (one 100 ms heartbeat of the state profile,
+  // configs/qos/ehs_qos.xml, when nothing is lost).
+  stats_->wait_acknowledged(kFinalReportAckWaitS);
+  state_->wait_acknowledged(kFinalReportAckWaitS);
+}
 
 void ServiceReporter::judge_health(const msg::TimingStats& s) {
   if (!active_ || s.final_report()) {

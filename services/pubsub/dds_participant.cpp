@@ -112,7 +112,12 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
     q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
   }
-  if (rig_.transport() == config::RigConfig::UDP) q.data_sharing().off();
+  // Data-sharing only on the loop topics. A state-topic reader (ehs-rig,
+  // the recorder) read a stopping service's final report from the writer's
+  // shared segment, and when the process left first the sample was gone: 1
+  // run in 8 lost the plant's final timing report though the writer had its
+  // acknowledgement. Through the transport the reader holds its own copy.
+  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind)) q.data_sharing().off();
   return q;
 }
 
@@ -128,7 +133,7 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
     q.deadline().period = seconds(t.deadline_s());
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
   }
-  if (rig_.transport() == config::RigConfig::UDP) q.data_sharing().off();
+  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind)) q.data_sharing().off();
   return q;
 }
 

@@ -108,6 +108,10 @@ class DdsParticipant::Writer final : public Publisher<T>,
   }
   void publish(const T& sample) override { writer_->write(const_cast<T*>(&sample)); }
   int matched_readers() const override { return matched_.load(); }
+  bool wait_acknowledged(double timeout_s) override {
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<long double>(timeout_s))) == ReturnCode_t::RETCODE_OK;
+  }
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);

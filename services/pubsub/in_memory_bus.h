@@ -92,6 +92,8 @@ class InMemoryBus {
     Writer(InMemoryBus* bus, Topic* topic) : bus_(bus), topic_(topic) {}
     void publish(const T& sample) override { bus_->enqueue(topic_, sample); }
     int matched_readers() const override { return static_cast<int>(topic_->handlers.size()); }
+    // Delivery is synchronous (pump()): nothing is ever unacknowledged.
+    bool wait_acknowledged(double) override { return true; }
 
    private:
     InMemoryBus* bus_;

@@ -17,6 +17,9 @@ class Publisher {
   virtual void publish(const T& sample) = 0;
   // Readers currently matched (DDS discovery); the twin reports its subscribers.
   virtual int matched_readers() const = 0;
+  // Reliable topics: blocks until every matched reader acknowledged what was
+  // published, or the timeout; true when all did. Best-effort: true at once.
+  virtual bool wait_acknowledged(double timeout_s) = 0;
 };
 
 // Called with every valid sample and the wall-clock time it was received, ns.
