@@ -56,6 +56,7 @@ target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_contro
 add_library(ehs_rig_dds STATIC
   pubsub/dds_participant.cpp
   app/service_shell.cpp
+  app/service_loop.cpp
   app/trace_files.cpp)
 target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_topic_pubsub fastrtps CLI11::CLI11
   Threads::Threads PRIVATE ehs_warnings)

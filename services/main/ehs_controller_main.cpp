@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "services/app/rig_config.h"
+#include "services/app/service_loop.h"
 #include "services/app/service_shell.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/controller_node.h"
@@ -88,42 +89,18 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   cut_off.output(*out);
   report.state(msg::LIFECYCLE_ACTIVE, "law " + o.law);
 
-  const std::int64_t t_activate = wall_clock_ns();
-  const std::int64_t stats_ns = to_ns(c.rig.timing().stats_period_s());
-  std::int64_t next_stats = t_activate + stats_ns;
-  bool timed_out = false;
-  run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
-    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
-    if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
-      timed_out = true;
-      return false;
-    }
-    if (!cut_off.ok(now)) return false;
-    if (now >= next_stats) {
-      report.stats(node.stats(now, false));
-      next_stats = now + stats_ns;
-    }
-    return true;
-  });
+  ServiceLoopHooks hooks;
+  hooks.received_any = [&node] { return node.received_any(); };
+  hooks.publish_stats = [&](std::int64_t now) { report.stats(node.stats(now, false)); };
+  const LoopEnd end = run_service_loop(dds, o, c, cut_off, kPoll, hooks);
   in.reset();
   status.reset();
   const msg::TimingStats st = node.stats(wall_clock_ns(), true);
   report.stats(st);
-  if (timed_out) {
-    const std::string what = "no ehs/filtered_state within " +
-                             seconds_text(c.rig.timing().startup_timeout_s());
-    log_line(kName, what);
-    report.state(msg::LIFECYCLE_FAILED, what);
-    return kExitStartupTimeout;
+  if (end != LoopEnd::kStartupTimeout && !o.trace_out.empty()) {
+    write_controller_trace(o.trace_out, node.take_trace());
   }
-  log_line(kName, describe(st));
-  if (!o.trace_out.empty()) write_controller_trace(o.trace_out, node.take_trace());
-  if (!cut_off.what().empty()) {
-    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
-    return kExitCutOff;
-  }
-  report.state(msg::LIFECYCLE_INACTIVE, "stopped");
-  return kExitOk;
+  return finish_service(kName, report, end, "ehs/filtered_state", c, st, cut_off, "stopped");
 }
 
 }  // namespace

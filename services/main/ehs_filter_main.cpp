@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "services/app/rig_config.h"
+#include "services/app/service_loop.h"
 #include "services/app/service_shell.h"
 #include "services/nodes/filter_node.h"
 #include "services/timing/topic_monitor.h"
@@ -36,40 +37,14 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   cut_off.output(*out);
   report.state(msg::LIFECYCLE_ACTIVE, "");
 
-  const std::int64_t t_activate = wall_clock_ns();
-  const std::int64_t stats_ns = to_ns(c.rig.timing().stats_period_s());
-  std::int64_t next_stats = t_activate + stats_ns;
-  bool timed_out = false;
-  run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
-    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
-    if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
-      timed_out = true;
-      return false;
-    }
-    if (!cut_off.ok(now)) return false;
-    if (now >= next_stats) {
-      report.stats(node.stats(now, false));
-      next_stats = now + stats_ns;
-    }
-    return true;
-  });
+  ServiceLoopHooks hooks;
+  hooks.received_any = [&node] { return node.received_any(); };
+  hooks.publish_stats = [&](std::int64_t now) { report.stats(node.stats(now, false)); };
+  const LoopEnd end = run_service_loop(dds, o, c, cut_off, kPoll, hooks);
   in.reset();
   const msg::TimingStats st = node.stats(wall_clock_ns(), true);
   report.stats(st);
-  if (timed_out) {
-    const std::string what = "no ehs/sensor_sample within " +
-                             seconds_text(c.rig.timing().startup_timeout_s());
-    log_line(kName, what);
-    report.state(msg::LIFECYCLE_FAILED, what);
-    return kExitStartupTimeout;
-  }
-  log_line(kName, describe(st));
-  if (!cut_off.what().empty()) {
-    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
-    return kExitCutOff;
-  }
-  report.state(msg::LIFECYCLE_INACTIVE, "stopped");
-  return kExitOk;
+  return finish_service(kName, report, end, "ehs/sensor_sample", c, st, cut_off, "stopped");
 }
 
 }  // namespace

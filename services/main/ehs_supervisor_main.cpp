@@ -9,6 +9,7 @@
 #include <chrono>
 
 #include "services/app/rig_config.h"
+#include "services/app/service_loop.h"
 #include "services/app/service_shell.h"
 #include "services/nodes/supervisor_node.h"
 #include "services/timing/topic_monitor.h"
@@ -55,20 +56,12 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   node.publish_status(wall_clock_ns());
   report.state(msg::LIFECYCLE_ACTIVE, "");
 
-  const std::int64_t t_activate = wall_clock_ns();
-  const std::int64_t stats_ns = to_ns(c.rig.timing().stats_period_s());
-  std::int64_t next_stats = t_activate + stats_ns;
-  bool timed_out = false;
-  std::int64_t next_status = t_activate + kStatusPeriodNs;
+  std::int64_t next_status = wall_clock_ns() + kStatusPeriodNs;
   bool was_safe = false;
   supervisor::Mode logged_mode = supervisor::Mode::kInit;
-  run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
-    dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
-    if (!node.received_any() && now - t_activate > c.settings.startup_ns) {
-      timed_out = true;
-      return false;
-    }
-    if (!cut_off.ok(now)) return false;
+  ServiceLoopHooks hooks;
+  hooks.received_any = [&node] { return node.received_any(); };
+  hooks.poll = [&](std::int64_t now) {
     node.poll(now);
     const bool safe = node.safe_state();
     const supervisor::Mode mode = node.mode();
@@ -87,14 +80,13 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
       node.publish_status(now);
       next_status = now + kStatusPeriodNs;
     }
-    if (now >= next_stats) {
-      node.publish_status(now);
-      report.stats(node.request_stats(now, false));
-      report.stats(node.sensor_stats(now, false));
-      next_stats = now + stats_ns;
-    }
-    return true;
-  });
+  };
+  hooks.publish_stats = [&](std::int64_t now) {
+    node.publish_status(now);
+    report.stats(node.request_stats(now, false));
+    report.stats(node.sensor_stats(now, false));
+  };
+  const LoopEnd end = run_service_loop(dds, o, c, cut_off, kPoll, hooks);
   // deactivate: valve to its safe state before leaving.
   node.enter_safe_state("supervisor stopped", wall_clock_ns());
   mode_commands.reset();
@@ -104,20 +96,8 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   const msg::TimingStats rs = node.request_stats(now, true);
   report.stats(rs);
   report.stats(node.sensor_stats(now, true));
-  if (timed_out) {
-    const std::string what = "no ehs/sensor_sample or ehs/valve_request within " +
-                             seconds_text(c.rig.timing().startup_timeout_s());
-    log_line(kName, what);
-    report.state(msg::LIFECYCLE_FAILED, what);
-    return kExitStartupTimeout;
-  }
-  log_line(kName, describe(rs));
-  if (!cut_off.what().empty()) {
-    report.state(msg::LIFECYCLE_FAILED, cut_off.what());
-    return kExitCutOff;
-  }
-  report.state(msg::LIFECYCLE_INACTIVE, node.fault_reason());
-  return kExitOk;
+  return finish_service(kName, report, end, "ehs/sensor_sample or ehs/valve_request", c, rs,
+                        cut_off, node.fault_reason());
 }
 
 }  // namespace

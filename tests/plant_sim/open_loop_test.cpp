@@ -1,6 +1,8 @@
 // Open-loop mode: valve-current CSV parsing (errors name file, line, value)
 // and the trace a run writes.
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -142,7 +144,7 @@ TEST(OpenLoopRun, WritesTheDocumentedColumnsWithAZeroOrderHoldOfU) {
 }
 
 TEST(OpenLoopRun, SameInputGivesByteIdenticalTracesFromAFile) {
-  const std::string path = ::testing::TempDir() + "/plant_open_loop_u.csv";
+  const std::string path = ::testing::TempDir() + "/plant_open_loop_u_" + std::to_string(::getpid()) + ".csv";
   {
     std::ofstream f(path);
     f << "t,u\n0,0\n0.05,3\n0.1,-3\n0.2,0\n";
@@ -160,7 +162,7 @@ TEST(OpenLoopRun, SameInputGivesByteIdenticalTracesFromAFile) {
 }
 
 TEST(OpenLoopRun, ScenarioCurrentLimitIsEnforcedOnTheFile) {
-  const std::string path = ::testing::TempDir() + "/plant_open_loop_limit.csv";
+  const std::string path = ::testing::TempDir() + "/plant_open_loop_limit_" + std::to_string(::getpid()) + ".csv";
   {
     std::ofstream f(path);
     f << "0,0\n0.01,6\n";

@@ -1,5 +1,7 @@
 #include "services/app/rig_config.h"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -11,9 +13,10 @@
 namespace ehs::services {
 namespace {
 
-// Writes `text` to a temporary file and returns its path.
+// Writes `text` to a temporary file and returns its path. The pid keeps
+// test processes that ctest runs at the same time off each other's files.
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = testing::TempDir() + name;
+  const std::string path = testing::TempDir() + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
