@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "services/nodes/relay_admission.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
 
@@ -30,19 +31,7 @@ ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSetti
 
 void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!is_finite(m)) {
-    monitor_.on_rejected();
-    return;
-  }
-  const Arrival a = monitor_.on_sample(m.stamp(), now_ns);
-  if (a == Arrival::kStale) return;
-  if (a == Arrival::kDuplicate) {
-    if (last_ && last_->stamp().seq() == m.stamp().seq()) {
-      last_->stamp(answer_stamp(m.stamp(), now_ns));  // the repeat's age, not the first one's
-      out_.publish(*last_);
-    }
-    return;
-  }
+  if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.
   const control::ReferenceSample r = reference_.at(f.t);

@@ -1,5 +1,6 @@
 #include "services/nodes/filter_node.h"
 
+#include "services/nodes/relay_admission.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
 
@@ -13,19 +14,7 @@ FilterNode::FilterNode(const config::Scenario& scenario, const LoopSettings& set
 
 void FilterNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!is_finite(m)) {
-    monitor_.on_rejected();
-    return;
-  }
-  const Arrival a = monitor_.on_sample(m.stamp(), now_ns);
-  if (a == Arrival::kStale) return;
-  if (a == Arrival::kDuplicate) {
-    if (last_ && last_->stamp().seq() == m.stamp().seq()) {
-      last_->stamp(answer_stamp(m.stamp(), now_ns));  // the repeat's age, not the first one's
-      out_.publish(*last_);
-    }
-    return;
-  }
+  if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
   const control::FilteredState f = filter_.filter(from_msg(m));
   last_ = to_msg(f, answer_stamp(m.stamp(), now_ns));
   out_.publish(*last_);
