@@ -206,6 +206,7 @@ class Rig:
         self.files = ["-f", self.file]
         self.rig_file = rig
         self.ids = {}
+        self.duration_s = duration_s  # None: the shipped 20 s scenario
         scenario = "condition1_nominal.pbtxt"
         if duration_s is not None:
             scenario = self.longer_scenario(args, duration_s)
@@ -416,7 +417,11 @@ def safe_state_line(rig):
 
 
 def finish_and_read(rig):
-    rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited", REALTIME_END_TIMEOUT_S)
+    # Bounded by the whole scenario (real time: plant time = wall time) plus
+    # the start-up allowance; a 150 s scenario waited on with 120 s from
+    # t+30 s ran out in CI.
+    timeout = REALTIME_END_TIMEOUT_S + (rig.duration_s or 0)
+    rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited", timeout)
     rig.dc("stop", "--timeout", "5", timeout=RUN_TIMEOUT_S)
     _, plant = read_csv(rig.read_recording("plant.csv"))
     return plant
