@@ -16,9 +16,16 @@ constexpr const char* kControllerHeader =
     "k,f_seq,f_t,f_x1,f_x2,f_p1,f_p2,xd,xd1,xd2,xd3,u,u_unsat,z1,z2,z3,dhat,k3,xb3dot_hat,"
     "th0,th1,th2,th3,th4,th5,th6,th7,th8";
 
+}  // namespace
+
+// Formats rows into an ofstream with a large buffer: a row is a memory copy,
+// a write(2) every few thousand rows. Appends never throw (they run in the
+// loop, on DDS threads); close() reports a failed write.
 class CsvOut {
  public:
-  explicit CsvOut(const std::string& path) : path_(path), out_(path) {
+  explicit CsvOut(const std::string& path) : path_(path), buffer_(kBufferBytes) {
+    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    out_.open(path);
     if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   }
   void num(double v) { sep() << fmt(v); }
@@ -44,10 +51,14 @@ class CsvOut {
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return buf;
   }
+  static constexpr std::size_t kBufferBytes = 1 << 18;
   std::string path_;
+  std::vector<char> buffer_;
   std::ofstream out_;
   bool first_ = true;
 };
+
+namespace {
 
 // Splits one CSV line into numbers; checks the field count.
 class CsvIn {
@@ -94,32 +105,41 @@ constexpr std::size_t kControllerFields = 28;
 
 }  // namespace
 
+PlantTraceWriter::PlantTraceWriter(const std::string& path) : out_(std::make_unique<CsvOut>(path)) {
+  out_->line(kPlantHeader);
+}
+
+PlantTraceWriter::~PlantTraceWriter() = default;
+
+void PlantTraceWriter::append(const PlantTraceRow& r) {
+  out_->count(r.k);
+  out_->num(r.t);
+  out_->num(r.truth.x1);
+  out_->num(r.truth.x2);
+  out_->num(r.truth.p1);
+  out_->num(r.truth.p2);
+  out_->num(r.truth.spool_ma);
+  out_->num(r.truth.spool_rate_ma_per_s);
+  out_->num(r.load_force_n);
+  out_->num(r.true_xb3);
+  out_->count(r.sensor.seq);
+  out_->num(r.sensor.t);
+  out_->num(r.sensor.x1);
+  out_->num(r.sensor.x2);
+  out_->num(r.sensor.p1);
+  out_->num(r.sensor.p2);
+  out_->num(r.u_applied_ma);
+  out_->count(r.source);
+  out_->count(r.fresh ? 1 : 0);
+  out_->count(r.published ? 1 : 0);
+  out_->end();
+}
+
+void PlantTraceWriter::close() { out_->close(); }
+
 void write_plant_trace(const std::string& path, const std::vector<PlantTraceRow>& rows) {
-  CsvOut out(path);
-  out.line(kPlantHeader);
-  for (const PlantTraceRow& r : rows) {
-    out.count(r.k);
-    out.num(r.t);
-    out.num(r.truth.x1);
-    out.num(r.truth.x2);
-    out.num(r.truth.p1);
-    out.num(r.truth.p2);
-    out.num(r.truth.spool_ma);
-    out.num(r.truth.spool_rate_ma_per_s);
-    out.num(r.load_force_n);
-    out.num(r.true_xb3);
-    out.count(r.sensor.seq);
-    out.num(r.sensor.t);
-    out.num(r.sensor.x1);
-    out.num(r.sensor.x2);
-    out.num(r.sensor.p1);
-    out.num(r.sensor.p2);
-    out.num(r.u_applied_ma);
-    out.count(r.source);
-    out.count(r.fresh ? 1 : 0);
-    out.count(r.published ? 1 : 0);
-    out.end();
-  }
+  PlantTraceWriter out(path);
+  for (const PlantTraceRow& r : rows) out.append(r);
   out.close();
 }
 
@@ -153,33 +173,43 @@ std::vector<PlantTraceRow> read_plant_trace(const std::string& path) {
   return rows;
 }
 
+ControllerTraceWriter::ControllerTraceWriter(const std::string& path)
+    : out_(std::make_unique<CsvOut>(path)) {
+  out_->line(kControllerHeader);
+}
+
+ControllerTraceWriter::~ControllerTraceWriter() = default;
+
+void ControllerTraceWriter::append(const ControllerTraceRow& r) {
+  out_->count(r.k);
+  out_->count(r.filtered.seq);
+  out_->num(r.filtered.t);
+  out_->num(r.filtered.x1);
+  out_->num(r.filtered.x2);
+  out_->num(r.filtered.p1);
+  out_->num(r.filtered.p2);
+  out_->num(r.reference.xd);
+  out_->num(r.reference.xd1);
+  out_->num(r.reference.xd2);
+  out_->num(r.reference.xd3);
+  out_->num(r.output.u_ma);
+  out_->num(r.output.u_unsaturated_ma);
+  const control::ControlTelemetry& t = r.output.telemetry;
+  out_->num(t.z1);
+  out_->num(t.z2);
+  out_->num(t.z3);
+  out_->num(t.dhat);
+  out_->num(t.k3);
+  out_->num(t.xb3dot_hat);
+  for (double th : t.theta) out_->num(th);
+  out_->end();
+}
+
+void ControllerTraceWriter::close() { out_->close(); }
+
 void write_controller_trace(const std::string& path, const std::vector<ControllerTraceRow>& rows) {
-  CsvOut out(path);
-  out.line(kControllerHeader);
-  for (const ControllerTraceRow& r : rows) {
-    out.count(r.k);
-    out.count(r.filtered.seq);
-    out.num(r.filtered.t);
-    out.num(r.filtered.x1);
-    out.num(r.filtered.x2);
-    out.num(r.filtered.p1);
-    out.num(r.filtered.p2);
-    out.num(r.reference.xd);
-    out.num(r.reference.xd1);
-    out.num(r.reference.xd2);
-    out.num(r.reference.xd3);
-    out.num(r.output.u_ma);
-    out.num(r.output.u_unsaturated_ma);
-    const control::ControlTelemetry& t = r.output.telemetry;
-    out.num(t.z1);
-    out.num(t.z2);
-    out.num(t.z3);
-    out.num(t.dhat);
-    out.num(t.k3);
-    out.num(t.xb3dot_hat);
-    for (double th : t.theta) out.num(th);
-    out.end();
-  }
+  ControllerTraceWriter out(path);
+  for (const ControllerTraceRow& r : rows) out.append(r);
   out.close();
 }
 

@@ -339,12 +339,36 @@ RigRunResult run_rig(const RigRunRequest& req) {
   {
     std::lock_guard<std::mutex> lock(reports.mu);
     for (const auto& [key, st] : reports.finals) result.stats.push_back(st);
+    for (const char* service : {topics::kServicePlant, topics::kServiceFilter,
+                                topics::kServiceController, topics::kServiceSupervisor}) {
+      bool reported = false;
+      for (const auto& [key, st] : reports.finals) reported = reported || st.service() == service;
+      if (reported) continue;
+      for (std::string& line : logged_timing_lines(req.work_dir + "/" + service + ".log", service)) {
+        result.stats_from_logs.push_back(std::move(line));
+      }
+    }
     const auto sup = reports.states.find(topics::kServiceSupervisor);
     if (sup != reports.states.end()) result.supervisor_detail = sup->second.detail().to_string();
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return result;
+}
+
+std::vector<std::string> logged_timing_lines(const std::string& log_path,
+                                             const std::string& service) {
+  std::vector<std::string> lines;
+  std::ifstream in(log_path);
+  const std::string prefix = service + ": ";
+  const std::string hop = " @ " + service + ": ";
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) == 0 && line.find(hop) != std::string::npos) {
+      lines.push_back(line.substr(prefix.size()));
+    }
+  }
+  return lines;
 }
 
 }  // namespace ehs::services

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,7 +68,12 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   ServiceReporter report(dds, kName);
   auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
   ControllerNode node(c.scenario, c.settings, o.law, *out);
-  node.keep_trace(!o.trace_out.empty());
+  // Streamed as each request goes out: constant memory over any run length.
+  std::unique_ptr<ControllerTraceWriter> trace;
+  if (!o.trace_out.empty()) {
+    trace = std::make_unique<ControllerTraceWriter>(o.trace_out);
+    node.set_trace_sink([&trace](const ControllerTraceRow& r) { trace->append(r); });
+  }
   if (g_injection) {
     node.inject_request_fault(g_injection->at_s, g_injection->u_ma);
     log_line(kName, "TEST FAULT INJECTION: requests carry " + std::to_string(g_injection->u_ma) +
@@ -97,9 +103,7 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   status.reset();
   const msg::TimingStats st = node.stats(wall_clock_ns(), true);
   report.stats(st);
-  if (end != LoopEnd::kStartupTimeout && !o.trace_out.empty()) {
-    write_controller_trace(o.trace_out, node.take_trace());
-  }
+  if (trace) trace->close();
   return finish_service(kName, report, end, "ehs/filtered_state", c, st, cut_off, "stopped");
 }
 

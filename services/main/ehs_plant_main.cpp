@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <memory>
 #include <thread>
 
 #include "services/app/rig_config.h"
@@ -30,6 +32,13 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   ServiceReporter report(dds, kName);
   auto sensor_out = dds.publisher<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop);
   PlantNode node(c.scenario, s, *sensor_out);
+  // The trace streams to its file as the plant steps (constant memory over
+  // any run length); without --trace-out nothing is kept.
+  std::unique_ptr<PlantTraceWriter> trace;
+  if (!o.trace_out.empty()) trace = std::make_unique<PlantTraceWriter>(o.trace_out);
+  node.set_trace_sink(trace ? std::function<void(const PlantTraceRow&)>(
+                                  [&trace](const PlantTraceRow& r) { trace->append(r); })
+                            : nullptr);
   ReaderEvents ev;
   ev.on_liveliness = [&node](bool alive, std::int64_t now) { node.on_command_liveliness(alive, now); };
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
@@ -133,7 +142,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   const msg::TimingStats final_stats = node.stats(now, true);
   report.stats(final_stats);
   log_line(kName, describe(final_stats));
-  if (!o.trace_out.empty()) write_plant_trace(o.trace_out, node.take_trace());
+  if (trace) trace->close();
   if (node.finished()) {
     report.state(msg::LIFECYCLE_FINISHED, "scenario complete");
   } else {

@@ -46,7 +46,11 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   if (inject_at_s_ && f.t >= *inject_at_s_) u.u_ma = inject_u_ma_;
   last_ = to_msg(u, r, law_id_, answer_stamp(m.stamp(), now_ns));
   out_.publish(*last_);
-  if (keep_trace_) trace_.push_back({f.seq, f, r, u});
+  if (trace_sink_) {
+    trace_sink_({f.seq, f, r, u});
+  } else if (keep_trace_) {
+    trace_.push_back({f.seq, f, r, u});
+  }
 }
 
 void ControllerNode::on_filtered_liveliness(bool alive, std::int64_t /*now_ns*/) {
@@ -88,6 +92,11 @@ std::string ControllerNode::active_law() const {
 bool ControllerNode::received_any() const {
   std::lock_guard<std::mutex> lock(mu_);
   return monitor_.classifier().counts().received > 0;
+}
+
+void ControllerNode::set_trace_sink(std::function<void(const ControllerTraceRow&)> sink) {
+  std::lock_guard<std::mutex> lock(mu_);
+  trace_sink_ = std::move(sink);
 }
 
 void ControllerNode::keep_trace(bool on) {

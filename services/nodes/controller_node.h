@@ -16,6 +16,7 @@
 // names a law other than ours outside INIT (a controller that joins late).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -60,8 +61,11 @@ class ControllerNode {
   std::string active_law() const;
 
   bool received_any() const;
+  // Rows in memory (keep_trace: tests) or handed to a sink as each request
+  // goes out (ehs-controller streams them to its trace file).
   void keep_trace(bool on);
   std::vector<ControllerTraceRow> take_trace();
+  void set_trace_sink(std::function<void(const ControllerTraceRow&)> sink);
   msg::TimingStats stats(std::int64_t now_ns, bool final_report) const;
 
  private:
@@ -81,6 +85,7 @@ class ControllerNode {
   TopicMonitor monitor_;
   bool keep_trace_ = false;
   std::vector<ControllerTraceRow> trace_;
+  std::function<void(const ControllerTraceRow&)> trace_sink_;
 };
 
 }  // namespace ehs::services

@@ -48,7 +48,11 @@ void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool pu
   row.source = source;
   row.fresh = fresh;
   row.published = published;
-  trace_.push_back(row);
+  if (!trace_to_sink_) {
+    trace_.push_back(row);
+  } else if (trace_sink_) {
+    trace_sink_(row);
+  }
   plant_.step(u_ma, settings_.sample_time_s);
   ++k_;
   if (k_ >= settings_.steps) {
@@ -151,6 +155,13 @@ bool PlantNode::finished() const {
 std::uint64_t PlantNode::current_sample() const {
   std::lock_guard<std::mutex> lock(mu_);
   return k_;
+}
+
+void PlantNode::set_trace_sink(std::function<void(const PlantTraceRow&)> sink) {
+  std::lock_guard<std::mutex> lock(mu_);
+  trace_to_sink_ = true;
+  trace_sink_ = std::move(sink);
+  trace_ = {};  // nothing kept in memory from here on
 }
 
 std::vector<PlantTraceRow> PlantNode::take_trace() {

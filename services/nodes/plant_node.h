@@ -18,6 +18,7 @@
 // liveliness.
 
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <vector>
@@ -64,7 +65,11 @@ class PlantNode {
   bool primed() const;    // the command for sample 0 arrived
   bool finished() const;  // every sample of the scenario was stepped
   std::uint64_t current_sample() const;
+  // Rows in memory (the default; tests) or, once a sink is set, handed to it
+  // as each sample is stepped (ehs-plant streams them to its trace file, so
+  // a long run does not grow the process). An empty sink discards them.
   std::vector<PlantTraceRow> take_trace();
+  void set_trace_sink(std::function<void(const PlantTraceRow&)> sink);
   msg::TimingStats stats(std::int64_t now_ns, bool final_report) const;
 
  private:
@@ -92,6 +97,8 @@ class PlantNode {
   bool command_alive_ = true;
   TopicMonitor monitor_;
   std::vector<PlantTraceRow> trace_;
+  bool trace_to_sink_ = false;
+  std::function<void(const PlantTraceRow&)> trace_sink_;
 };
 
 }  // namespace ehs::services

@@ -27,6 +27,11 @@ ehs_add_test(services_rejoin_test
   LIBS ehs_rig_dds
   LABELS unit)
 
+ehs_add_test(services_rig_runner_test
+  SOURCES rig_runner_test.cpp
+  LIBS ehs_rig_launcher
+  LABELS unit)
+
 # Multi-process tests: the real executables over Fast DDS, one domain per test.
 if(TARGET ehsctl)
   ehs_add_test(services_rejoin_integration_test
