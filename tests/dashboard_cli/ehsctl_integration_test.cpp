@@ -46,11 +46,8 @@ struct Services {
     ts::write_text(rig, rig_text);
     const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
                                              "--rig", rig, "--domain", domain};
-    auto args = [&](const char* svc, std::vector<std::string> extra) {
-      std::vector<std::string> a = {ts::bin(svc)};
-      a.insert(a.end(), common.begin(), common.end());
-      a.insert(a.end(), extra.begin(), extra.end());
-      return a;
+    auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+      return ts::service_argv(svc, common, extra);
     };
     controller_extra.insert(controller_extra.begin(), {"--controller", law});
     sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),

@@ -27,6 +27,17 @@ namespace ehs::services::testing_support {
 inline std::string bin(const char* name) { return std::string(EHS_RIG_BIN_DIR) + "/" + name; }
 inline std::string sim_bin() { return EHS_SIM_BIN; }
 
+// The argv of one service started by hand: its binary, the options every
+// service of the rig shares, then its own.
+inline std::vector<std::string> service_argv(const char* service,
+                                             const std::vector<std::string>& common,
+                                             const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {bin(service)};
+  a.insert(a.end(), common.begin(), common.end());
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
 inline std::string make_temp_dir() {
   std::string pattern = ::testing::TempDir() + "ehs-rig-test-XXXXXX";
   if (mkdtemp(pattern.data()) == nullptr) ADD_FAILURE() << "mkdtemp " << pattern;

@@ -79,11 +79,8 @@ TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandby
   ts::write_text(rig, kLockstepUdp);
   const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
                                            "--rig", rig, "--domain", domain};
-  auto args = [&](const char* svc, std::vector<std::string> extra) {
-    std::vector<std::string> a = {ts::bin(svc)};
-    a.insert(a.end(), common.begin(), common.end());
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
+  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+    return ts::service_argv(svc, common, extra);
   };
   auto sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
                                             dir + "/sup.log");

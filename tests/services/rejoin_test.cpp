@@ -21,6 +21,7 @@
 #include "services/nodes/supervisor_node.h"
 #include "services/pubsub/in_memory_bus.h"
 #include "services/topics/topic_names.h"
+#include "node_test_support.h"
 
 namespace ehs::services {
 namespace {
@@ -28,10 +29,7 @@ namespace {
 constexpr std::int64_t kSecond = 1'000'000'000;
 
 config::Scenario scenario(double duration_s) {
-  config::Scenario s = config::load_scenario("condition1_nominal.pbtxt");
-  config::apply_gains_preset(config::gains_preset_file("stable"), &s);
-  s.set_duration_s(duration_s);
-  return s;
+  return testing_support::stable_condition1(duration_s);
 }
 
 // The lockstep loop on one bus with a supervisor that can crash and be

@@ -18,15 +18,13 @@
 #include "services/nodes/supervisor_node.h"
 #include "services/pubsub/in_memory_bus.h"
 #include "services/topics/topic_names.h"
+#include "node_test_support.h"
 
 namespace ehs::services {
 namespace {
 
 config::Scenario scenario(double duration_s) {
-  config::Scenario s = config::load_scenario("condition1_nominal.pbtxt");
-  config::apply_gains_preset(config::gains_preset_file("stable"), &s);
-  s.set_duration_s(duration_s);
-  return s;
+  return testing_support::stable_condition1(duration_s);
 }
 
 // The four nodes on one bus, the controller following the supervisor's status.
