@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "integration_helpers.h"
+#include "participant_watcher.h"
 #include "recording/record_kind.h"
 #include "recording/recording.h"
 #include "recording/report/recording_metrics.h"
@@ -192,38 +193,12 @@ TEST(RecorderIntegration, KilledRecorderLeavesAReadableFileAndLosesAtMostItsFlus
             kMaxSampleTimeS + kSamplePeriodS);
 }
 
-// Counts the participants other than itself that appear on a domain.
-class ParticipantWatcher : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  explicit ParticipantWatcher(int domain) {
-    namespace dds = eprosima::fastdds::dds;
-    participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<dds::DomainId_t>(domain), dds::PARTICIPANT_QOS_DEFAULT, this);
-  }
-  ~ParticipantWatcher() override {
-    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
-        participant_);
-  }
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
-      ++seen_;
-    }
-  }
-  int seen() const { return seen_.load(); }
-  bool ok() const { return participant_ != nullptr; }
-
- private:
-  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  std::atomic<int> seen_{0};
-};
-
 TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStopsCleanly) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
   const int domain = 212;
   const std::string d = std::to_string(domain);
-  ParticipantWatcher watcher(domain);
+  ts::ParticipantWatcher watcher(domain);
   ASSERT_TRUE(watcher.ok());
   const std::string out = dir + "/r.ehsrec";
   const struct {

@@ -14,6 +14,7 @@
 
 #include "integration_helpers.h"
 #include "kill_helpers.h"
+#include "participant_watcher.h"
 
 namespace ehs::services {
 namespace {
@@ -106,35 +107,9 @@ TEST(RigIntegration, LateStartedControllerJoinsAndTheRigProceeds) {
   EXPECT_EQ(ts::read_text(dir + "/late.csv"), ts::read_text(dir + "/normal/plant.csv"));
 }
 
-// Counts the participants other than itself that appear on a domain.
-class ParticipantWatcher : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  explicit ParticipantWatcher(int domain) {
-    namespace dds = eprosima::fastdds::dds;
-    participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(
-        static_cast<dds::DomainId_t>(domain), dds::PARTICIPANT_QOS_DEFAULT, this);
-  }
-  ~ParticipantWatcher() override {
-    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
-        participant_);
-  }
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    if (info.status == eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
-      ++seen_;
-    }
-  }
-  int seen() const { return seen_.load(); }
-  bool ok() const { return participant_ != nullptr; }
-
- private:
-  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  std::atomic<int> seen_{0};
-};
-
 TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
   const int domain = 156;
-  ParticipantWatcher watcher(domain);
+  ts::ParticipantWatcher watcher(domain);
   ASSERT_TRUE(watcher.ok());
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
