@@ -72,11 +72,8 @@ TEST(RigIntegration, LateStartedControllerJoinsAndTheRigProceeds) {
   const std::string domain = "155";
   const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
                                            "--domain", domain};
-  auto args = [&](const char* svc, std::vector<std::string> extra) {
-    std::vector<std::string> a = {ts::bin(svc)};
-    a.insert(a.end(), common.begin(), common.end());
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
+  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+    return ts::service_argv(svc, common, extra);
   };
   ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
   ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");

@@ -26,11 +26,8 @@ TEST(SupervisorRealTime, StoppedControllerGoesSafeWithin10MsAndTheFaultLatches) 
   ts::write_text(dir + "/rig.pbtxt", "clock: REAL_TIME\n");
   const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable", "--rig",
                                            dir + "/rig.pbtxt", "--domain", "204"};
-  auto args = [&](const char* svc, std::vector<std::string> extra) {
-    std::vector<std::string> a = {ts::bin(svc)};
-    a.insert(a.end(), common.begin(), common.end());
-    a.insert(a.end(), extra.begin(), extra.end());
-    return a;
+  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+    return ts::service_argv(svc, common, extra);
   };
   ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
   ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
