@@ -7,7 +7,7 @@
 //   both:      peak RSS (VmHWM) and CPU time per service
 //
 //   rig_bench [--mode lockstep|realtime] [--seconds S] [--scenario FILE] [--domain N]
-//             [--rig FILE]
+//             [--rig FILE] [--keep DIR]
 
 #include <unistd.h>
 
@@ -85,7 +85,15 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_name, "Scenario file")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain")->capture_default_str();
   app.add_option("--rig", rig_file, "Rig config (default: rig/lockstep.pbtxt or rig/realtime.pbtxt)");
+  std::string keep_dir;
+  app.add_option("--keep", keep_dir,
+                 "Keep the run's files (service logs, traces, rig log) in this new directory");
   CLI11_PARSE(app, argc, argv);
+  if (!keep_dir.empty() && std::filesystem::exists(keep_dir)) {
+    std::fprintf(stderr, "rig_bench: --keep %s: already exists (it would be overwritten)\n",
+                 keep_dir.c_str());
+    return 2;
+  }
   if (rig_file.empty()) rig_file = mode == "realtime" ? "rig/realtime.pbtxt" : "rig/lockstep.pbtxt";
 
   char dir_pattern[] = "/tmp/rig-bench-XXXXXX";
@@ -119,7 +127,8 @@ int main(int argc, char** argv) {
   }
   const std::string out = read_text(log);
   if (!rig.exited_ok()) {
-    std::printf("ehs-rig %s:\n%s\n", rig.describe().c_str(), out.c_str());
+    std::printf("ehs-rig %s:\n%s\nrun files left in %s\n", rig.describe().c_str(), out.c_str(),
+                dir.c_str());
     return 1;
   }
   const std::string plant_log = read_text(dir + "/run/ehs-plant.log");
@@ -136,6 +145,16 @@ int main(int argc, char** argv) {
     std::printf("  %-15s %12.1f %12.2f %14.1f\n", svc.c_str(),
                 static_cast<double>(p.peak_rss_kb) / 1024.0, p.cpu_s, 100.0 * p.cpu_s / wall);
   }
-  std::filesystem::remove_all(dir);
+  if (keep_dir.empty()) {
+    std::filesystem::remove_all(dir);
+  } else {
+    std::error_code same_filesystem;
+    std::filesystem::rename(dir, keep_dir, same_filesystem);
+    if (same_filesystem) {  // another file system: copy, then remove
+      std::filesystem::copy(dir, keep_dir, std::filesystem::copy_options::recursive);
+      std::filesystem::remove_all(dir);
+    }
+    std::printf("  run files kept in %s\n", keep_dir.c_str());
+  }
   return 0;
 }

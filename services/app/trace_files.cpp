@@ -105,7 +105,8 @@ constexpr std::size_t kControllerFields = 28;
 
 }  // namespace
 
-PlantTraceWriter::PlantTraceWriter(const std::string& path) : out_(std::make_unique<CsvOut>(path)) {
+PlantTraceWriter::PlantTraceWriter(const std::string& path)
+    : path_(path), out_(std::make_unique<CsvOut>(path)) {
   out_->line(kPlantHeader);
 }
 
@@ -174,7 +175,7 @@ std::vector<PlantTraceRow> read_plant_trace(const std::string& path) {
 }
 
 ControllerTraceWriter::ControllerTraceWriter(const std::string& path)
-    : out_(std::make_unique<CsvOut>(path)) {
+    : path_(path), out_(std::make_unique<CsvOut>(path)) {
   out_->line(kControllerHeader);
 }
 

@@ -68,10 +68,11 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   ServiceReporter report(dds, kName);
   auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
   ControllerNode node(c.scenario, c.settings, o.law, *out);
-  // Streamed as each request goes out: constant memory over any run length.
-  std::unique_ptr<ControllerTraceWriter> trace;
+  // Queued as each request goes out and written by a thread of its own:
+  // constant memory over any run length, no formatting in the loop.
+  std::unique_ptr<QueuedControllerTrace> trace;
   if (!o.trace_out.empty()) {
-    trace = std::make_unique<ControllerTraceWriter>(o.trace_out);
+    trace = std::make_unique<QueuedControllerTrace>(o.trace_out);
     node.set_trace_sink([&trace](const ControllerTraceRow& r) { trace->append(r); });
   }
   if (g_injection) {

@@ -32,10 +32,11 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   ServiceReporter report(dds, kName);
   auto sensor_out = dds.publisher<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop);
   PlantNode node(c.scenario, s, *sensor_out);
-  // The trace streams to its file as the plant steps (constant memory over
-  // any run length); without --trace-out nothing is kept.
-  std::unique_ptr<PlantTraceWriter> trace;
-  if (!o.trace_out.empty()) trace = std::make_unique<PlantTraceWriter>(o.trace_out);
+  // The trace is queued as the plant steps and written by a thread of its own
+  // (constant memory over any run length, no formatting inside the period);
+  // without --trace-out nothing is kept.
+  std::unique_ptr<QueuedPlantTrace> trace;
+  if (!o.trace_out.empty()) trace = std::make_unique<QueuedPlantTrace>(o.trace_out);
   node.set_trace_sink(trace ? std::function<void(const PlantTraceRow&)>(
                                   [&trace](const PlantTraceRow& r) { trace->append(r); })
                             : nullptr);

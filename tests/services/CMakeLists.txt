@@ -27,6 +27,12 @@ ehs_add_test(services_rejoin_test
   LIBS ehs_rig_dds
   LABELS unit)
 
+# The run traces: background writer, files read back bit for bit.
+ehs_add_test(services_trace_files_test
+  SOURCES trace_files_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 ehs_add_test(services_rig_runner_test
   SOURCES rig_runner_test.cpp
   LIBS ehs_rig_launcher
