@@ -4,7 +4,8 @@
 //   lockstep:  plant steps per second through all four processes
 //   real time: loop latency (sensor sample published -> its command received
 //              by the plant) percentiles, too-late and lost counts
-//   both:      peak RSS (VmHWM) and CPU time per service
+//   both:      peak RSS (VmHWM) and CPU time per service, and the host's
+//              steal time over the run (a shared VM's figures depend on it)
 //
 //   rig_bench [--mode lockstep|realtime] [--seconds S] [--scenario FILE] [--domain N]
 //             [--rig FILE] [--keep DIR]
@@ -57,6 +58,19 @@ ProcStats read_proc(long pid) {
   return p;
 }
 
+// Time this VM's CPUs were ready but the hypervisor ran something else
+// (/proc/stat "steal", summed over CPUs), s. The rig's figures move with it:
+// a loop thread not run for 10 ms is 10 too-late samples whatever its priority.
+double steal_seconds() {
+  std::ifstream stat("/proc/stat");
+  std::string cpu;
+  long long v[8] = {};
+  stat >> cpu;
+  for (long long& x : v) stat >> x;
+  if (cpu != "cpu") return 0;
+  return static_cast<double>(v[7]) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream ss;
@@ -105,6 +119,8 @@ int main(int argc, char** argv) {
   std::ofstream(dir + "/scenario.pbtxt") << text;
 
   const std::string log = dir + "/rig.log";
+  const double steal_start_s = steal_seconds();
+  const auto wall_start = std::chrono::steady_clock::now();
   ehs::services::ChildProcess rig(
       "ehs-rig",
       {std::string(EHS_RIG_BIN), "run", dir + "/scenario.pbtxt", "--rig", rig_file, "--domain",
@@ -125,6 +141,9 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  const double steal_s = steal_seconds() - steal_start_s;
+  const double run_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   const std::string out = read_text(log);
   if (!rig.exited_ok()) {
     std::printf("ehs-rig %s:\n%s\nrun files left in %s\n", rig.describe().c_str(), out.c_str(),
@@ -145,6 +164,9 @@ int main(int argc, char** argv) {
     std::printf("  %-15s %12.1f %12.2f %14.1f\n", svc.c_str(),
                 static_cast<double>(p.peak_rss_kb) / 1024.0, p.cpu_s, 100.0 * p.cpu_s / wall);
   }
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  std::printf("  host steal time during the run: %.2f s of %.1f s x %ld CPUs (%.2f %%)\n", steal_s,
+              run_wall_s, cpus, 100.0 * steal_s / (run_wall_s * static_cast<double>(cpus)));
   if (keep_dir.empty()) {
     std::filesystem::remove_all(dir);
   } else {

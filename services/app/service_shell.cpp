@@ -103,6 +103,20 @@ void install_stop_signals() {
 
 bool stop_requested() { return g_stop.load(); }
 
+namespace {
+
+// The calling thread only (Linux applies the policy per thread).
+void enter_sched_fifo(const config::RigConfig& rig, const char* service) {
+  sched_param p{};
+  p.sched_priority = static_cast<int>(rig.realtime_priority());
+  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    log_line(service, std::string("SCHED_FIFO refused (needs CAP_SYS_NICE): ") +
+                          std::strerror(errno) + "; running with normal scheduling");
+  }
+}
+
+}  // namespace
+
 void apply_realtime_priority(const config::RigConfig& rig, const char* service) {
   if (rig.realtime_priority() == 0) return;
   // MCL_ONFAULT: lock pages as they are touched instead of faulting in every
@@ -116,12 +130,12 @@ void apply_realtime_priority(const config::RigConfig& rig, const char* service) 
   if (mlockall(kLockFlags) != 0) {
     log_line(service, std::string("mlockall refused: ") + std::strerror(errno));
   }
-  sched_param p{};
-  p.sched_priority = static_cast<int>(rig.realtime_priority());
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    log_line(service, std::string("SCHED_FIFO refused (needs CAP_SYS_NICE): ") +
-                          std::strerror(errno) + "; running with normal scheduling");
-  }
+  if (rig.transport() == config::RigConfig::UDP) enter_sched_fifo(rig, service);
+}
+
+void raise_loop_thread_priority(const config::RigConfig& rig, const char* service) {
+  if (rig.realtime_priority() == 0 || rig.transport() == config::RigConfig::UDP) return;
+  enter_sched_fifo(rig, service);
 }
 
 void set_health_file(const std::string& path) { g_health_file = path; }

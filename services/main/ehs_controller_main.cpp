@@ -65,6 +65,7 @@ bool take_injection(std::vector<char*>& args) {
 
 int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
   ControllerNode node(c.scenario, c.settings, o.law, *out);

@@ -21,6 +21,7 @@ constexpr std::chrono::milliseconds kPoll{10};
 
 int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   auto out = dds.publisher<msg::FilteredState>(topics::kFilteredState, TopicKind::kLoop);
   FilterNode node(c.scenario, c.settings, *out);

@@ -29,6 +29,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   const LoopSettings& s = c.settings;
   // activate
   DdsParticipant dds(c.rig, c.qos_file, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   auto sensor_out = dds.publisher<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop);
   PlantNode node(c.scenario, s, *sensor_out);

@@ -58,6 +58,7 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   config::RigConfig rig = c.rig;
   rig.set_transport(c.rig.recorder_transport());
   DdsParticipant dds(rig, c.qos_file, kName);
+  raise_loop_thread_priority(rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   std::vector<std::unique_ptr<Subscription>> subs;
   // Matched writers per loop topic (DDS threads write, the loop below reads).
@@ -177,7 +178,9 @@ int main(int argc, char** argv) {
     return svc::kExitConfig;
   }
   try {
-    svc::apply_realtime_priority(c.rig, svc::kName);
+    ehs::config::RigConfig own = c.rig;  // its own transport (recorder_transport)
+    own.set_transport(c.rig.recorder_transport());
+    svc::apply_realtime_priority(own, svc::kName);
     return svc::run_recorder(o, c, ro, *writer);
   } catch (const svc::DdsError& e) {
     svc::log_line(svc::kName, std::string("DDS: ") + e.what());

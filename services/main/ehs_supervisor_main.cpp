@@ -27,6 +27,7 @@ constexpr std::int64_t kStatusPeriodNs = 100'000'000;
 
 int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   auto commands = dds.publisher<msg::ValveCommand>(topics::kValveCommand, TopicKind::kLoop);
   auto status = dds.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus, TopicKind::kState);

@@ -33,6 +33,12 @@ ehs_add_test(services_trace_files_test
   LIBS ehs_rig_dds
   LABELS unit)
 
+# The services' two-step real-time scheduling (service_shell.h).
+ehs_add_test(services_priority_test
+  SOURCES service_priority_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 ehs_add_test(services_rig_runner_test
   SOURCES rig_runner_test.cpp
   LIBS ehs_rig_launcher
