@@ -38,7 +38,8 @@ add_library(ehs_rig_base STATIC
   timing/arrival_watchdog.cpp
   timing/topic_monitor.cpp
   app/rig_config.cpp
-  app/cpu_wakeup_latency.cpp)
+  app/cpu_wakeup_latency.cpp
+  app/cpu_affinity.cpp)
 target_include_directories(ehs_rig_base PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto PRIVATE ehs_warnings)
 

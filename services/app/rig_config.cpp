@@ -11,6 +11,7 @@
 
 #include "config/config_loader.h"
 #include "idl/ehs_options.pb.h"
+#include "services/app/cpu_affinity.h"
 
 namespace ehs::services {
 namespace {
@@ -56,6 +57,22 @@ class Locations {
     return loc.line >= 0 ? loc.line + 1 : 0;
   }
 
+  // Line of `field` inside element `index` of the top-level repeated message
+  // field `repeated`, or 0; a missing field gives the element's own line.
+  int line_in_element(const char* repeated, int index, const char* field) const {
+    if (!ok_) return 0;
+    const pb::FieldDescriptor* r = parsed_.GetDescriptor()->FindFieldByName(repeated);
+    if (r == nullptr || index >= parsed_.GetReflection()->FieldSize(parsed_, r)) return 0;
+    const pb::TextFormat::ParseInfoTree* tree = tree_.GetTreeForNested(r, index);
+    const pb::FieldDescriptor* f = r->message_type()->FindFieldByName(field);
+    if (tree != nullptr && f != nullptr) {
+      const auto loc = tree->GetLocation(f, f->is_repeated() ? 0 : -1);
+      if (loc.line >= 0) return loc.line + 1;
+    }
+    const auto own = tree_.GetLocation(r, index);
+    return own.line >= 0 ? own.line + 1 : 0;
+  }
+
  private:
   config::RigConfig parsed_;
   pb::TextFormat::ParseInfoTree tree_;
@@ -68,6 +85,39 @@ struct Checker {
 
   int line(std::initializer_list<const char*> path, const char* field) const {
     return where ? where->line(path, field) : 0;
+  }
+  int affinity_line(int index, const char* field) const {
+    return where ? where->line_in_element("cpu_affinity", index, field) : 0;
+  }
+
+  void cpu_affinity(const config::RigConfig& rig) const {
+    for (int i = 0; i < rig.cpu_affinity_size(); ++i) {
+      const config::CpuAffinity& a = rig.cpu_affinity(i);
+      const std::string at = "cpu_affinity[" + std::to_string(i) + "]";
+      if (!is_pinnable_service(a.service())) {
+        throw config::ConfigError(origin, affinity_line(i, "service"), at + ".service",
+                                  "value \"" + a.service() + "\" is not a service of the rig (" +
+                                      pinnable_services_text() + ")");
+      }
+      if (a.cpus_size() == 0) {
+        throw config::ConfigError(origin, affinity_line(i, "cpus"), at + ".cpus",
+                                  a.service() + " names no CPU");
+      }
+      for (const std::uint32_t cpu : a.cpus()) {
+        if (cpu >= kMaxCpu) {
+          throw config::ConfigError(origin, affinity_line(i, "cpus"), at + ".cpus",
+                                    "CPU " + std::to_string(cpu) + " is above the highest CPU number " +
+                                        std::to_string(kMaxCpu - 1));
+        }
+      }
+      for (int j = 0; j < i; ++j) {
+        if (rig.cpu_affinity(j).service() == a.service()) {
+          throw config::ConfigError(origin, affinity_line(i, "service"), at + ".service",
+                                    a.service() + " is already pinned by cpu_affinity[" +
+                                        std::to_string(j) + "]");
+        }
+      }
+    }
   }
 
   // (min)/(max) of integer fields, which config::load_file leaves alone.
@@ -162,6 +212,7 @@ config::RigConfig load_rig_config(const std::string& path) {
   Checker c{resolved, &where};
   c.integer_ranges(rig, "", {});
   c.cross_fields(rig);
+  c.cpu_affinity(rig);
   return rig;
 }
 
@@ -170,6 +221,7 @@ void validate_rig_config(const config::RigConfig& rig, const std::string& origin
   Checker c{origin, nullptr};
   c.integer_ranges(rig, "", {});
   c.cross_fields(rig);
+  c.cpu_affinity(rig);
 }
 
 void check_rig_against_scenario(const config::RigConfig& rig, const config::Scenario& scenario,

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "config/config_loader.h"
+#include "services/app/cpu_affinity.h"
 #include "services/app/cpu_wakeup_latency.h"
 #include "services/app/rig_config.h"
 #include "services/timing/wall_clock.h"
@@ -153,8 +154,16 @@ ServiceReporter::~ServiceReporter() {
   // recorder print and keep: give every reader the time to acknowledge them
   // before the writers go (one 100 ms heartbeat of the state profile,
   // configs/qos/ehs_qos.xml, when nothing is lost).
-  stats_->wait_acknowledged(kFinalReportAckWaitS);
-  state_->wait_acknowledged(kFinalReportAckWaitS);
+  const int stats_readers = stats_->matched_readers();
+  const int state_readers = state_->matched_readers();
+  const bool stats_acked = stats_->wait_acknowledged(kFinalReportAckWaitS);
+  const bool state_acked = state_->wait_acknowledged(kFinalReportAckWaitS);
+  auto outcome = [](bool acked) { return acked ? "acknowledged" : "NOT acknowledged within the wait"; };
+  log_line(service_.c_str(), "final reports: timing stats " + std::string(outcome(stats_acked)) +
+                                 " by " + std::to_string(stats_readers) +
+                                 " matched reader(s), lifecycle state " + outcome(state_acked) + " by " +
+                                 std::to_string(state_readers) + " (wait " +
+                                 seconds_text(kFinalReportAckWaitS) + ")");
 }
 
 void ServiceReporter::judge_health(const msg::TimingStats& s) {
@@ -281,6 +290,12 @@ int service_main(const char* name, int argc, char** argv, bool with_trace, bool 
     return kExitConfig;
   } catch (const std::exception& e) {
     log_line(name, std::string("configuration error: ") + e.what());
+    return kExitConfig;
+  }
+  // Before any thread exists, so all of them inherit it; before joining the domain.
+  const std::string pinned = apply_cpu_affinity(c.rig, name);
+  if (!pinned.empty()) {
+    log_line(name, "configuration error: " + pinned);
     return kExitConfig;
   }
   try {

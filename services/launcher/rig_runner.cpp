@@ -38,7 +38,7 @@ constexpr std::chrono::milliseconds kFinalReportWait{300};
 constexpr double kTimeoutMarginS = 30.0;
 constexpr std::size_t kLogTailLines = 8;
 constexpr const char* kDiscoveryServer = "fast-discovery-server";
-constexpr const char* kRecorder = "ehs-recorder";
+constexpr const char* kRecorder = topics::kServiceRecorder;
 
 void write_text(const std::string& path, const google::protobuf::Message& m) {
   std::string text;

@@ -28,6 +28,7 @@
 #include "recording/record_writer.h"
 #include "recording/recording_error.h"
 #include "services/app/rig_config.h"
+#include "services/app/cpu_affinity.h"
 #include "services/app/service_shell.h"
 #include "services/recorder/recorder_node.h"
 #include "services/recorder/recorder_status.h"
@@ -38,7 +39,7 @@
 namespace ehs::services {
 namespace {
 
-constexpr const char* kName = "ehs-recorder";
+constexpr const char* kName = topics::kServiceRecorder;
 constexpr std::chrono::milliseconds kPoll{10};
 // Wall-clock flush: a stalled rig (no new plant time) still reaches the
 // kernel within this period.
@@ -160,6 +161,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<ehs::recording::RecordWriter> writer;
   try {
     c = svc::configure_service(o);
+    // Before any thread exists (all inherit it), and before the file is created.
+    const std::string pinned = svc::apply_cpu_affinity(c.rig, svc::kName);
+    if (!pinned.empty()) throw std::invalid_argument(pinned);
     ro.flush.validate();
     if (!(ro.flush_period_s > 0) || !std::isfinite(ro.flush_period_s)) {
       throw std::invalid_argument("--flush-period must be a positive number of seconds, not " +

@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 
 #include "config/config_loader.h"
+#include "services/app/cpu_affinity.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
 #include "services/launcher/rig_runner.h"
@@ -121,6 +122,9 @@ int main(int argc, char** argv) {
       rig.set_domain_id(static_cast<std::uint32_t>(domain));
       svc::validate_rig_config(rig, "--domain");
     }
+    // Every service starts on this machine: its CPUs must be here.
+    const std::string pinned = svc::unavailable_affinity_cpu(rig);
+    if (!pinned.empty()) throw ehs::config::ConfigError(rig_file, 0, "cpu_affinity", pinned);
     if (!qos.empty()) rig.set_qos_profile_file(qos);
     qos_file = ehs::config::resolve_config_path(rig.qos_profile_file());
     if (access(qos_file.c_str(), R_OK) != 0) {

@@ -24,6 +24,7 @@ inline constexpr const char* kServicePlant = "ehs-plant";
 inline constexpr const char* kServiceFilter = "ehs-filter";
 inline constexpr const char* kServiceController = "ehs-controller";
 inline constexpr const char* kServiceSupervisor = "ehs-supervisor";
+inline constexpr const char* kServiceRecorder = "ehs-recorder";
 inline constexpr const char* kServiceLauncher = "ehs-rig";
 
 }  // namespace ehs::services::topics

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <fstream>
 #include <string>
 
@@ -73,6 +75,42 @@ TEST(RigConfig, CrossFieldRules) {
                {"timing.participant_announcement_s"});
   expect_error("discovery {\n  mode: SERVER\n  server_address: \"localhost:11811\"\n}\n",
                {":3", "discovery.server_address", "localhost:11811", "IPv4"});
+}
+
+TEST(RigConfig, CpuAffinityEntriesAreChecked) {
+  const config::RigConfig ok = load_rig_config(write_temp(
+      "affinity_ok.pbtxt",
+      "cpu_affinity { service: \"ehs-plant\" cpus: 0 }\n"
+      "cpu_affinity { service: \"ehs-filter\" cpus: [0, 1] }\n"));
+  ASSERT_EQ(ok.cpu_affinity_size(), 2);
+  EXPECT_EQ(ok.cpu_affinity(1).cpus_size(), 2);
+  expect_error("clock: REAL_TIME\ncpu_affinity {\n  service: \"ehs-plnat\"\n  cpus: 0\n}\n",
+               {"rig_config_test.pbtxt", ":3", "cpu_affinity[0].service", "ehs-plnat", "ehs-plant"});
+  expect_error("cpu_affinity { service: \"ehs-plant\" cpus: 0 }\ncpu_affinity {\n  service: \"ehs-filter\"\n}\n",
+               {":2", "cpu_affinity[1].cpus", "ehs-filter names no CPU"});
+  expect_error("cpu_affinity {\n  service: \"ehs-plant\"\n  cpus: 4096\n}\n",
+               {":3", "cpu_affinity[0].cpus", "4096", "1023"});
+  expect_error("cpu_affinity { service: \"ehs-plant\" cpus: 0 }\n"
+               "cpu_affinity {\n  service: \"ehs-plant\"\n  cpus: 1\n}\n",
+               {":3", "cpu_affinity[1].service", "already pinned by cpu_affinity[0]"});
+  // The same checks on a config built in code (no file, no line).
+  config::RigConfig built;
+  built.add_cpu_affinity()->set_service("ehs-rig");
+  try {
+    validate_rig_config(built, "built");
+    FAIL() << "ehs-rig is not a pinnable service";
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("cpu_affinity[0].service"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RigConfig, ShippedRealTimeRigPinsEveryLoopServiceOnce) {
+  const config::RigConfig rt = load_rig_config("rig/realtime.pbtxt");
+  std::vector<std::string> pinned;
+  for (const auto& a : rt.cpu_affinity()) pinned.push_back(a.service());
+  std::sort(pinned.begin(), pinned.end());
+  EXPECT_EQ(pinned, (std::vector<std::string>{"ehs-controller", "ehs-filter", "ehs-plant",
+                                              "ehs-supervisor"}));
 }
 
 TEST(RigConfig, ConsistencyWithTheScenario) {

@@ -1,10 +1,13 @@
 // Multi-process tests of the distributed rig in lockstep (ctest label
 // `integration`): the real executables over Fast DDS, each test on its own
 // domain.
+#include <sched.h>
 #include <sys/wait.h>
 
 #include <atomic>
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -112,6 +115,8 @@ TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
   const std::string& dir = tmp.path;
   ts::write_text(dir + "/bad_rig.pbtxt", "clock: REAL_TIME\ntiming {\n  liveliness_lease_s: -1\n}\n");
   ts::write_text(dir + "/bad_scenario.pbtxt", "duration_s: 20\nsample_tim_s: 0.001\n");
+  // Valid as a file, but no machine here has CPU 1023.
+  ts::write_text(dir + "/far_cpu.pbtxt", "cpu_affinity { service: \"ehs-filter\" cpus: 1023 }\n");
   const std::string d = std::to_string(domain);
   struct Case {
     std::vector<std::string> argv;
@@ -132,6 +137,11 @@ TEST(RigIntegration, BadConfigIsRefusedBeforeJoiningTheDomain) {
        {"configuration error", "timing.liveliness_lease_s"}},
       {{ts::bin("ehs-rig"), "run", dir + "/bad_scenario.pbtxt", "--domain", d},
        {"configuration error", "sample_tim_s"}},
+      {{ts::bin("ehs-filter"), "--rig", dir + "/far_cpu.pbtxt", "--domain", d},
+       {"configuration error", "cpu_affinity of ehs-filter: CPU 1023 is not available"}},
+      {{ts::bin("ehs-rig"), "run", "condition1_nominal.pbtxt", "--rig", dir + "/far_cpu.pbtxt",
+        "--domain", d},
+       {"configuration error", "far_cpu.pbtxt", "CPU 1023 is not available"}},
   };
   int n = 0;
   for (const Case& c : cases) {
@@ -170,6 +180,71 @@ TEST(RigIntegration, ServicesStopCleanlyOnSigtermAndSigint) {
       EXPECT_TRUE(p.exited_ok()) << svc << " on signal " << sig << ": " << p.describe();
     }
   }
+}
+
+// One line of /proc/PID/task/TID/status ("Cpus_allowed_list:\t1" -> "1").
+std::string task_status(const std::string& task_dir, const std::string& key) {
+  const std::string text = ts::read_text(task_dir + "/status");
+  const auto at = text.find(key + ":");
+  if (at == std::string::npos) return "";
+  auto start = text.find_first_not_of(" \t", at + key.size() + 1);
+  return text.substr(start, text.find('\n', start) - start);
+}
+
+// Field 41 of /proc/PID/task/TID/stat: the thread's scheduling policy.
+int task_policy(const std::string& task_dir) {
+  const std::string text = ts::read_text(task_dir + "/stat");
+  std::istringstream rest(text.substr(text.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 41 && rest >> field; ++i) {
+  }
+  return std::stoi(field);
+}
+
+// cpu_affinity pins every thread of a service, the DDS ones included; with
+// realtime_priority on shared memory the loop thread runs SCHED_FIFO while
+// the participant's threads (event, receive) keep normal scheduling.
+TEST(RigIntegration, PinnedServiceRunsEveryThreadOnItsCpuAndFifoOnlyWhereTheLoopIs) {
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  ASSERT_EQ(sched_getaffinity(0, sizeof mine, &mine), 0);
+  int cpu = -1;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &mine)) cpu = c;
+  }
+  ASSERT_GE(cpu, 0);
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  ts::write_text(dir + "/pinned.pbtxt", "clock: REAL_TIME\nrealtime_priority: 10\n"
+                                        "cpu_affinity { service: \"ehs-filter\" cpus: " +
+                                            std::to_string(cpu) + " }\n");
+  ChildProcess filter("ehs-filter",
+                      {ts::bin("ehs-filter"), "--rig", dir + "/pinned.pbtxt", "--domain", "164"},
+                      dir + "/filter.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // participant and readers exist
+  ASSERT_TRUE(filter.running()) << ts::read_text(dir + "/filter.log");
+  const std::string proc = "/proc/" + std::to_string(filter.pid()) + "/task";
+  int threads = 0, fifo = 0, normal = 0;
+  for (const auto& task : std::filesystem::directory_iterator(proc)) {
+    ++threads;
+    EXPECT_EQ(task_status(task.path(), "Cpus_allowed_list"), std::to_string(cpu)) << task.path();
+    const int policy = task_policy(task.path());
+    fifo += policy == SCHED_FIFO ? 1 : 0;
+    normal += policy == SCHED_OTHER ? 1 : 0;
+  }
+  EXPECT_GE(threads, 4) << "the DDS threads exist";
+  const std::string log_now = ts::read_text(dir + "/filter.log");
+  if (log_now.find("SCHED_FIFO refused") == std::string::npos) {
+    EXPECT_EQ(task_policy(proc + "/" + std::to_string(filter.pid())), SCHED_FIFO) << "the loop thread";
+    EXPECT_GE(normal, 1) << "the participant's threads keep normal scheduling";
+    EXPECT_GE(fifo, 1);
+  }
+  filter.signal(SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (filter.running() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(filter.exited_ok()) << filter.describe();
 }
 
 // Lockstep over UDP with a discovery server started by the launcher, on a
