@@ -108,7 +108,7 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
   if (is_loop(kind)) {
     // The kind stays the profile's (see kLoopRequest); the numbers are the rig config's.
     const config::RigTiming& t = rig_.timing();
-    q.deadline().period = seconds(t.deadline_s());
+    if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
     q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
   }
@@ -130,7 +130,7 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
   }
   if (is_loop(kind)) {
     const config::RigTiming& t = rig_.timing();
-    q.deadline().period = seconds(t.deadline_s());
+    if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
   }
   if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind)) q.data_sharing().off();

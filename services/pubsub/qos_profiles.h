@@ -1,6 +1,8 @@
 #pragma once
 // Names of the profiles in configs/qos/ehs_qos.xml and which topics use which.
 
+#include "idl/ehs_rig.pb.h"
+
 namespace ehs::services {
 
 enum class TopicKind {
@@ -17,6 +19,12 @@ enum class TopicKind {
 };
 
 inline constexpr const char* kParticipantProfile = "ehs_participant";
+
+// Whether the loop topics offer and request the DDS deadline: always in real
+// time, in lockstep only if asked (RigTiming.lockstep_deadline says why).
+inline bool loop_deadline_applies(const config::RigConfig& rig) {
+  return rig.clock() == config::RigConfig::REAL_TIME || rig.timing().lockstep_deadline();
+}
 
 inline bool is_loop(TopicKind k) { return k == TopicKind::kLoop || k == TopicKind::kLoopRequest; }
 

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
+#include "services/pubsub/qos_profiles.h"
 
 namespace ehs::services {
 namespace {
@@ -111,6 +112,16 @@ TEST(RigConfig, ShippedRealTimeRigPinsEveryLoopServiceOnce) {
   std::sort(pinned.begin(), pinned.end());
   EXPECT_EQ(pinned, (std::vector<std::string>{"ehs-controller", "ehs-filter", "ehs-plant",
                                               "ehs-supervisor"}));
+}
+
+TEST(RigConfig, DdsDeadlineIsARealTimeContract) {
+  config::RigConfig rig;
+  EXPECT_FALSE(loop_deadline_applies(rig)) << "lockstep has no period";
+  rig.mutable_timing()->set_lockstep_deadline(true);
+  EXPECT_TRUE(loop_deadline_applies(rig));
+  rig.mutable_timing()->set_lockstep_deadline(false);
+  rig.set_clock(config::RigConfig::REAL_TIME);
+  EXPECT_TRUE(loop_deadline_applies(rig));
 }
 
 TEST(RigConfig, ConsistencyWithTheScenario) {

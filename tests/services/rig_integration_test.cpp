@@ -247,6 +247,25 @@ TEST(RigIntegration, PinnedServiceRunsEveryThreadOnItsCpuAndFifoOnlyWhereTheLoop
   EXPECT_TRUE(filter.exited_ok()) << filter.describe();
 }
 
+// Lockstep with the DDS deadline asked for (RigTiming.lockstep_deadline):
+// every endpoint offers and requests it, so the loop still matches and the
+// run is still ehs-sim's.
+TEST(RigIntegration, LockstepWithTheDdsDeadlineGivesTheSameRun) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 1.0);
+  ts::write_text(dir + "/rig.pbtxt", "clock: LOCKSTEP\ntiming { lockstep_deadline: true }\n");
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--rig", dir + "/rig.pbtxt",
+                                  "--domain", "165", "--out", dir + "/rig.csv"},
+                                 dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
+                                  "narc", "--out", dir + "/sim.csv"},
+                                 dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  EXPECT_TRUE(ts::read_text(dir + "/rig.csv") == ts::read_text(dir + "/sim.csv"));
+}
+
 // Lockstep over UDP with a discovery server started by the launcher, on a
 // port of its own: the same numbers as ehs-sim.
 TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
