@@ -325,9 +325,9 @@ RigRunResult run_rig(const RigRunRequest& req) {
   }
   if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
   std::this_thread::sleep_for(kFinalReportWait);
-  // A last look at the readers' histories: a final report the services saw
-  // acknowledged but whose listener call never came (seen: the plant's, 1
-  // run in 12) is handed over here if it is in the history at all.
+  // A last look at the readers' histories, for a final report the service
+  // saw acknowledged but whose listener call never came (the plant's, about
+  // 1 run in 12; docs/distributed-rig.md, Known limits: not always caught).
   states->take_remaining();
   stats->take_remaining();
 

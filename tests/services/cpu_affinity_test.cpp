@@ -11,8 +11,12 @@
 
 #include <gtest/gtest.h>
 
+#include "fresh_thread.h"
+
 namespace ehs::services {
 namespace {
+
+using testing_support::on_fresh_thread;
 
 std::vector<std::uint32_t> cpus_of_this_thread() {
   cpu_set_t set;
@@ -33,10 +37,6 @@ config::RigConfig pinning(const std::string& service, std::vector<std::uint32_t>
   return rig;
 }
 
-template <class F>
-void on_fresh_thread(F body) {
-  std::thread(body).join();
-}
 
 TEST(CpuAffinity, CpuListText) {
   EXPECT_EQ(cpu_list_text({}), "");

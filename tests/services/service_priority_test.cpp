@@ -10,10 +10,14 @@
 
 #include <gtest/gtest.h>
 
+#include "fresh_thread.h"
+
 #include "services/app/service_shell.h"
 
 namespace ehs::services {
 namespace {
+
+using testing_support::on_fresh_thread;
 
 int policy_of_new_thread() {
   std::atomic<int> policy{-1};
@@ -30,11 +34,6 @@ bool can_use_sched_fifo() {
   return true;
 }
 
-// Runs body on a fresh thread, so the test's own thread keeps its policy.
-template <class F>
-void on_fresh_thread(F body) {
-  std::thread(body).join();
-}
 
 config::RigConfig rig_with(config::RigConfig::Transport transport, unsigned priority) {
   config::RigConfig rig;
