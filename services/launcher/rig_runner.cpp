@@ -325,11 +325,6 @@ RigRunResult run_rig(const RigRunRequest& req) {
   }
   if (!unclean.empty()) throw RigFailure("processes did not stop cleanly:" + unclean);
   std::this_thread::sleep_for(kFinalReportWait);
-  // A last look at the readers' histories, for a final report the service
-  // saw acknowledged but whose listener call never came (the plant's, about
-  // 1 run in 12; docs/distributed-rig.md, Known limits: not always caught).
-  states->take_remaining();
-  stats->take_remaining();
 
   RigRunResult result;
   result.samples = join_records(req.scenario, read_plant_trace(plant_record),

@@ -46,10 +46,6 @@ class Subscription {
  public:
   virtual ~Subscription() = default;
   virtual int matched_writers() const = 0;
-  // Hands every sample still in the reader's history to the handler, on the
-  // calling thread; returns how many. For a last look before the results are
-  // read (ehs-rig after its services stopped).
-  virtual int take_remaining() = 0;
 };
 
 class DdsParticipant {
@@ -146,19 +142,13 @@ class DdsParticipant::Reader final : public Subscription,
   }
   int matched_writers() const override { return matched_.load(); }
 
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override { take_all(reader); }
-  int take_remaining() override { return take_all(reader_); }
-  int take_all(eprosima::fastdds::dds::DataReader* reader) {
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     // Local: Fast DDS may call from more than one reception thread.
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
-    int n = 0;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      handler_(sample, wall_clock_ns());
-      ++n;
+      if (info.valid_data) handler_(sample, wall_clock_ns());
     }
-    return n;
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {

@@ -286,7 +286,6 @@ TEST(CutOffTimer, AMatchedOutputIsNotACut) {
 struct FakeReader final : Subscription {
   int n = 0;
   int matched_writers() const override { return n; }
-  int take_remaining() override { return 0; }
 };
 // The in-memory twin's writer: its matched readers are its subscribers.
 TEST(CutOffWatch, ReadsTheMatchesAndSaysWhyOnce) {
