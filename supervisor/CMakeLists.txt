@@ -11,6 +11,7 @@ add_library(ehs_supervisor STATIC
   slew_rate_limiter.cpp
   stroke_limiter.cpp
   supervisor.cpp
+  rig_supervisor.cpp
   supervisor_config_check.cpp
   transition_table.cpp
 )

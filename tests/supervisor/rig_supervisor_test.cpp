@@ -1,0 +1,331 @@
+// RigSupervisor (supervisor/rig_supervisor.h) on scripted arrivals: how the
+// rig's supervisor pairs sensor samples with requests, starts, counts misses,
+// judges the controller lost and stops, with wall time injected. No DDS.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "supervisor/rig_supervisor.h"
+#include "supervisor_script.h"
+
+namespace ehs::supervisor {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kStallNs = 500 * kMs;
+constexpr double kJoinWindowS = 0.1;
+
+// Everything the RigSupervisor sends, in order.
+struct Recorded : RigOutputs {
+  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
+  void status_changed(std::int64_t) override { ++statuses; }
+  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
+  std::vector<RigValveCommand> commands;
+  int statuses = 0;
+  std::vector<RigAck> acks;
+};
+
+// Plant sample k at t = k T arrives at wall time k ms (plus any delay given).
+class RigScript {
+ public:
+  explicit RigScript(RigStart start = RigStart::kAutoRun, bool lockstep = true,
+                     const config::SupervisorConfig& config = config::SupervisorConfig())
+      : rig(config, 10.0, RigTimingSettings{lockstep, kStallNs, kJoinWindowS}, start, "narc",
+            out) {}
+
+  static LoopStamp stamp(std::uint64_t k) {
+    return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
+  }
+
+  void sensor(std::uint64_t k, bool repeat = false) {
+    plant::SensorSample m;
+    m.seq = k;
+    m.t = stamp(k).sample_time_s;
+    m.p1 = test::kNominalP1;
+    m.p2 = test::kNominalP2;
+    now = std::max(now, stamp(k).origin_time_ns);
+    rig.on_sensor(SensorArrival{stamp(k), m, repeat}, now);
+  }
+
+  void request(std::uint64_t k, double u, bool repeat = false, std::string law = "narc") {
+    RequestArrival r;
+    r.stamp = stamp(k);
+    r.u_ma = u;
+    r.law = std::move(law);
+    r.finite = std::isfinite(u);
+    r.repeat = repeat;
+    rig.on_request(r, now);
+  }
+
+  // Sample k and the request answering it (auto-run: sample 0 starts the run).
+  void answered(std::uint64_t k, double u) {
+    sensor(k);
+    request(k, u);
+  }
+
+  void command(CommandKind kind, std::string law = {}) {
+    rig.on_command(RigCommand{next_id++, static_cast<std::uint32_t>(kind), std::move(law), "test",
+                              false},
+                   now);
+  }
+
+  const RigValveCommand& last() const { return out.commands.back(); }
+
+  Recorded out;
+  RigSupervisor rig;
+  std::int64_t now = 0;
+  std::uint64_t next_id = 1;
+};
+
+TEST(RigPhase, TransitionTable) {
+  using P = RigPhase;
+  using E = RigEvent;
+  EXPECT_EQ(next_phase(P::kAwaitingFirstSample, E::kFirstSampleFromStart), P::kAwaitingFirstRequest);
+  EXPECT_EQ(next_phase(P::kAwaitingFirstSample, E::kFirstSampleLate), P::kOperated);
+  EXPECT_EQ(next_phase(P::kAwaitingFirstSample, E::kFirstRequest), P::kAwaitingFirstSample);
+  EXPECT_EQ(next_phase(P::kAwaitingFirstRequest, E::kFirstRequest), P::kStarted);
+  EXPECT_EQ(next_phase(P::kOperated, E::kFirstRequest), P::kStarted);
+  EXPECT_EQ(next_phase(P::kOperated, E::kFirstSampleLate), P::kOperated);
+  EXPECT_EQ(next_phase(P::kStarted, E::kFirstSampleFromStart), P::kStarted);
+  for (P p : {P::kAwaitingFirstSample, P::kAwaitingFirstRequest, P::kOperated, P::kStarted}) {
+    EXPECT_EQ(next_phase(p, E::kStop), P::kStopped);
+  }
+  for (E e : {E::kFirstSampleFromStart, E::kFirstSampleLate, E::kFirstRequest, E::kStop}) {
+    EXPECT_EQ(next_phase(P::kStopped, e), P::kStopped);  // absorbing
+  }
+  EXPECT_FALSE(steps_samples(P::kAwaitingFirstSample));
+  EXPECT_FALSE(steps_samples(P::kAwaitingFirstRequest));
+  EXPECT_TRUE(steps_samples(P::kOperated));
+  EXPECT_TRUE(steps_samples(P::kStarted));
+  EXPECT_FALSE(steps_samples(P::kStopped));
+}
+
+TEST(RigSupervisor, AutoRunFromTheStartWaitsForTheFirstRequestThenRunsItsLaw) {
+  RigScript s;
+  s.sensor(0);
+  EXPECT_EQ(s.rig.phase(), RigPhase::kAwaitingFirstRequest);
+  EXPECT_TRUE(s.out.commands.empty());  // nothing steps before the first request
+  EXPECT_EQ(s.rig.mode(), Mode::kInit);
+  s.request(0, 1.5, false, "pid");
+  EXPECT_EQ(s.rig.phase(), RigPhase::kStarted);
+  EXPECT_EQ(s.rig.mode(), Mode::kRunning);
+  EXPECT_EQ(s.rig.status().active_law, "pid");
+  ASSERT_EQ(s.out.commands.size(), 1u);
+  EXPECT_EQ(s.last().stamp.seq, 0u);
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 1.5);
+  EXPECT_EQ(s.rig.status().commands_forwarded, 1u);
+}
+
+TEST(RigSupervisor, LockstepRequestAheadOfItsSampleWaitsAndEachSampleStepsOnce) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.request(1, 2.0);  // overtook sensor sample 1
+  EXPECT_EQ(s.out.commands.size(), 1u);
+  s.sensor(1);
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 1u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 2.0);
+  // A re-sent request and a re-sent sample: no second step, the same answer.
+  const SupervisorCounters before = s.rig.status().counters;
+  s.request(1, 2.0, /*repeat=*/true);
+  ASSERT_EQ(s.out.commands.size(), 3u);
+  EXPECT_EQ(s.last().stamp.seq, 1u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 2.0);
+  s.sensor(1, /*repeat=*/true);  // the controller answers it: not this class's to repeat
+  EXPECT_EQ(s.out.commands.size(), 3u);
+  EXPECT_EQ(s.rig.status().counters.missed_requests, before.missed_requests);
+  EXPECT_EQ(s.rig.status().commands_forwarded, 2u);
+  // A request for a sample already overtaken counts nothing and answers nothing.
+  s.answered(2, 3.0);
+  s.request(1, 9.0);
+  EXPECT_EQ(s.out.commands.size(), 4u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 3.0);
+}
+
+TEST(RigSupervisor, RealTimeMissIsSteppedWhenTheNextSampleArrives) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  s.answered(0, 1.0);
+  // Samples 1..3 get no request: misses 1..3 hold the last request (no message:
+  // the plant holds). The fourth miss is past the tolerated 3: a safe answer.
+  for (std::uint64_t k = 1; k <= 4; ++k) s.sensor(k);
+  EXPECT_EQ(s.out.commands.size(), 1u);
+  EXPECT_EQ(s.rig.status().consecutive_misses, 3u);
+  s.sensor(5);
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 5u);  // answered on the sample that revealed the miss
+  EXPECT_EQ(s.last().source, CommandSource::kSafeNull);
+  EXPECT_TRUE(s.rig.safe_state());
+  EXPECT_NE(s.rig.fault_reason().find("4 consecutive valve requests missing"), std::string::npos)
+      << s.rig.fault_reason();
+  // A fresh request for the newest sample: forwarded again.
+  s.request(5, 1.0);
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);
+  EXPECT_FALSE(s.rig.safe_state());
+}
+
+TEST(RigSupervisor, TooLateRequestIsDroppedNonFiniteOneIsPairedAndRejected) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.sensor(1);
+  RequestArrival late;
+  late.stamp = RigScript::stamp(1);
+  late.u_ma = 2.0;
+  late.too_late = true;
+  s.rig.on_request(late, s.now);
+  EXPECT_EQ(s.out.commands.size(), 1u);
+  s.request(1, std::numeric_limits<double>::quiet_NaN());
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().source, CommandSource::kHeldRequest);  // a miss: the last request held
+  EXPECT_EQ(s.rig.status().counters.rejected(RequestRejection::kNonFinite), 1u);
+}
+
+TEST(RigSupervisor, LockstepStallJudgesTheControllerLostAndKeepsTheRigMoving) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.sensor(1);
+  s.now += kStallNs;  // exactly the timeout: not yet
+  s.rig.poll(s.now);
+  EXPECT_TRUE(s.rig.controller_alive());
+  s.now += 1;
+  s.rig.poll(s.now);
+  EXPECT_FALSE(s.rig.controller_alive());
+  EXPECT_EQ(s.rig.mode(), Mode::kFault);
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 1u);  // the pending sample answered at once
+  EXPECT_EQ(s.last().source, CommandSource::kSafeNull);
+  EXPECT_NE(s.rig.fault_reason().find("controller stalled: no valve request for the pending "
+                                      "sample at t=0.001 s"),
+            std::string::npos)
+      << s.rig.fault_reason();
+  EXPECT_NE(s.rig.status().fault_history.find("controller stalled"), std::string::npos);
+  // The plant re-sends sample 1: the same answer. Sample 2 is stepped on arrival.
+  s.sensor(1, /*repeat=*/true);
+  EXPECT_EQ(s.out.commands.size(), 3u);
+  s.sensor(2);
+  ASSERT_EQ(s.out.commands.size(), 4u);
+  EXPECT_EQ(s.last().stamp.seq, 2u);
+  // The controller answers again: alive (the fault stays latched until reset).
+  s.sensor(3);
+  s.request(3, 1.0);
+  EXPECT_TRUE(s.rig.controller_alive());
+  EXPECT_EQ(s.rig.mode(), Mode::kFault);
+}
+
+TEST(RigSupervisor, NoStallBeforeTheRunStarts) {
+  RigScript s;
+  s.sensor(0);
+  s.now += 10 * kStallNs;
+  s.rig.poll(s.now);
+  EXPECT_TRUE(s.rig.controller_alive());
+  EXPECT_TRUE(s.out.commands.empty());
+}
+
+TEST(RigSupervisor, LivelinessLostAnswersThePendingSample) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.sensor(1);
+  s.rig.on_liveliness(false, s.now);
+  EXPECT_FALSE(s.rig.controller_alive());
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 1u);
+  EXPECT_NE(s.rig.fault_reason().find("liveliness of ehs/valve_request expired at t=0.001 s"),
+            std::string::npos)
+      << s.rig.fault_reason();
+  s.rig.on_liveliness(true, s.now);
+  EXPECT_TRUE(s.rig.controller_alive());
+}
+
+TEST(RigSupervisor, JoiningARunningLoopGoesToStandbyAndIsOperated) {
+  RigScript s;
+  s.sensor(5000);  // t = 5 s, past the join window
+  EXPECT_EQ(s.rig.phase(), RigPhase::kOperated);
+  EXPECT_EQ(s.rig.mode(), Mode::kStandby);
+  EXPECT_EQ(s.out.statuses, 1);
+  EXPECT_NE(s.rig.mode_reason().find("joined a running loop"), std::string::npos)
+      << s.rig.mode_reason();
+  s.request(5000, 1.0);
+  EXPECT_EQ(s.rig.mode(), Mode::kStandby);  // never auto-run
+  EXPECT_EQ(s.last().source, CommandSource::kIdle);
+  s.command(CommandKind::kArm);
+  s.answered(5001, 1.0);
+  s.command(CommandKind::kStart);
+  s.answered(5002, 1.0);
+  EXPECT_EQ(s.rig.mode(), Mode::kRunning);
+  ASSERT_EQ(s.out.acks.size(), 2u);
+  EXPECT_TRUE(s.out.acks[1].accepted);
+  EXPECT_EQ(s.out.acks[1].client, "test");
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);
+}
+
+TEST(RigSupervisor, OperatedTakesTheControllersLawWithoutAnAck) {
+  RigScript s(RigStart::kOperated);
+  EXPECT_EQ(s.rig.phase(), RigPhase::kOperated);
+  s.sensor(0);
+  s.request(0, 0.0, false, "pid");
+  EXPECT_EQ(s.rig.phase(), RigPhase::kStarted);
+  EXPECT_EQ(s.rig.status().active_law, "pid");
+  EXPECT_TRUE(s.out.acks.empty());
+  EXPECT_EQ(s.rig.status().law_switches, 0u);
+}
+
+TEST(RigSupervisor, QueuedCommandIsHandledByAnIdleStepWhenNoSampleComes) {
+  RigScript s(RigStart::kOperated);
+  s.answered(0, 0.0);
+  s.command(CommandKind::kArm);
+  s.now += RigSupervisor::kIdleCommandWaitNs;
+  s.rig.poll(s.now);
+  EXPECT_TRUE(s.out.acks.empty());  // not waited long enough
+  s.now += 1;
+  s.rig.poll(s.now);
+  ASSERT_EQ(s.out.acks.size(), 1u);
+  EXPECT_TRUE(s.out.acks[0].accepted);
+  EXPECT_EQ(s.rig.mode(), Mode::kArmed);
+  EXPECT_EQ(s.out.commands.size(), 1u);  // the same sample again: no new answer
+}
+
+TEST(RigSupervisor, UnknownCommandKindIsRejectedByName) {
+  RigScript s(RigStart::kOperated);
+  s.rig.on_command(RigCommand{7, 42, "", "ehsctl", false}, s.now);
+  ASSERT_EQ(s.out.acks.size(), 1u);
+  EXPECT_FALSE(s.out.acks[0].accepted);
+  EXPECT_EQ(s.out.acks[0].request_id, 7u);
+  EXPECT_EQ(s.out.acks[0].reason,
+            "unknown command kind 42 (expected arm, start, hold, stop, estop, reset or switch)");
+}
+
+TEST(RigSupervisor, StopAnswersEverySampleWithNullAndIgnoresRequests) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.sensor(1);
+  s.rig.stop("supervisor stopped", s.now);
+  EXPECT_EQ(s.rig.phase(), RigPhase::kStopped);
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 1u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 0.0);
+  EXPECT_TRUE(s.rig.safe_state());
+  EXPECT_EQ(s.rig.fault_reason(), "supervisor stopped");
+  EXPECT_EQ(s.rig.mode_reason(), "supervisor stopped");
+  s.request(1, 5.0);
+  EXPECT_EQ(s.out.commands.size(), 2u);
+  s.sensor(1, /*repeat=*/true);  // its own answer, again
+  ASSERT_EQ(s.out.commands.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 0.0);
+  s.sensor(2);
+  ASSERT_EQ(s.out.commands.size(), 4u);
+  EXPECT_EQ(s.last().stamp.seq, 2u);
+  EXPECT_DOUBLE_EQ(s.last().u_ma, 0.0);
+  const int statuses = s.out.statuses;
+  s.rig.stop("again", s.now);  // once only
+  EXPECT_EQ(s.out.statuses, statuses);
+  EXPECT_EQ(s.rig.fault_reason(), "supervisor stopped");
+}
+
+}  // namespace
+}  // namespace ehs::supervisor
