@@ -52,13 +52,14 @@ if(EHS_BUILD_DDS)
   ehs_add_parts(services dashboard_cli)
 endif()
 
+# Benchmarks first: tests/bench runs the rig benchmark's command line.
+if(EHS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
 if(EHS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
-endif()
-
-if(EHS_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(bench)
 endif()

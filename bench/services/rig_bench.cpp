@@ -1,22 +1,29 @@
 // Benchmark harness of the distributed rig (prints figures; results and the
-// commands in docs/benchmarks.md). Runs `ehs-rig run` and watches its four
-// services from /proc:
+// commands in docs/benchmarks.md). Runs `ehs-rig run`, or the middleware's
+// floor under it (floor_ring.cpp: the same four processes, topics, QoS and
+// transport with no work in them), and watches the four processes from /proc:
 //   lockstep:  plant steps per second through all four processes
 //   real time: loop latency (sensor sample published -> its command received
 //              by the plant) percentiles, too-late and lost counts
-//   both:      peak RSS (VmHWM) and CPU time per service, and the host's
-//              steal time over the run (a shared VM's figures depend on it)
+//   both:      peak RSS (VmHWM), CPU time and context switches per service,
+//              context switches per step, and the host's steal time over the
+//              run (a shared VM's figures depend on it)
+// --vs-floor N runs N pairs, rig then floor, alternated in one sitting, and
+// prints each pair and the medians with the ratio rig / floor.
 //
 //   rig_bench [--mode lockstep|realtime] [--seconds S] [--scenario FILE] [--domain N]
-//             [--rig FILE] [--keep DIR]
+//             [--rig FILE] [--floor | --vs-floor N] [--keep DIR]
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -25,51 +32,48 @@
 #include <CLI/CLI.hpp>
 #include <google/protobuf/text_format.h>
 
+#include "bench/services/proc_stats.h"
 #include "config/config_loader.h"
+#include "services/app/rig_config.h"
 #include "services/launcher/child_process.h"
 
 namespace {
 
-struct ProcStats {
-  long peak_rss_kb = 0;
-  double cpu_s = 0;
+using ehs::bench::ProcStats;
+using ehs::services::ChildProcess;
+
+constexpr const char* kServices[] = {"ehs-plant", "ehs-filter", "ehs-controller", "ehs-supervisor"};
+constexpr const char* kFloorRoles[] = {"plant", "filter", "controller", "supervisor"};
+// How often the watcher reads /proc while a run goes on.
+constexpr std::chrono::milliseconds kWatchPeriod{20};
+// A floor process still running this long after the scenario's own length
+// stops by itself (--duration): the run failed.
+constexpr double kFloorGraceS = 30;
+
+struct Bench {
+  std::string mode, rig_file, dir;
+  double seconds = 0;
+  int domain = 0;
 };
 
-ProcStats read_proc(long pid) {
-  ProcStats p;
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) p.peak_rss_kb = std::stol(line.substr(6));
-  }
-  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-  const auto close = text.rfind(')');
-  if (close == std::string::npos) return p;
-  std::istringstream rest(text.substr(close + 2));
-  std::vector<std::string> f;
-  std::string tok;
-  while (rest >> tok) f.push_back(tok);
-  // Fields after the name: state is f[0]; utime and stime are fields 14 and 15 of stat.
-  if (f.size() > 12) {
-    const double ticks = static_cast<double>(sysconf(_SC_CLK_TCK));
-    p.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / ticks;
-  }
-  return p;
-}
+// One run's figures, rig or floor, read from the plant's log lines (the
+// same lines for both) and from /proc.
+struct RunFigures {
+  bool ok = false;
+  std::string failure;
+  std::string rate_line, timing_line;
+  double steps_per_s = 0, loop_s = 0;
+  unsigned long long stepped = 0, received = 0, too_late = 0, lost = 0;
+  double p50_us = 0, p99_us = 0;
+  std::map<std::string, ProcStats> services;
+  double steal_pct = 0;
 
-// Time this VM's CPUs were ready but the hypervisor ran something else
-// (/proc/stat "steal", summed over CPUs), s. The rig's figures move with it:
-// a loop thread not run for 10 ms is 10 too-late samples whatever its priority.
-double steal_seconds() {
-  std::ifstream stat("/proc/stat");
-  std::string cpu;
-  long long v[8] = {};
-  stat >> cpu;
-  for (long long& x : v) stat >> x;
-  if (cpu != "cpu") return 0;
-  return static_cast<double>(v[7]) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
+  double context_switches_per_step() const {
+    unsigned long long n = 0;
+    for (const auto& [svc, p] : services) n += p.context_switches();
+    return stepped > 0 ? static_cast<double>(n) / static_cast<double>(stepped) : 0.0;
+  }
+};
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -82,24 +86,229 @@ std::string line_with(const std::string& text, const std::string& key) {
   const auto at = text.find(key);
   if (at == std::string::npos) return "";
   const auto start = text.rfind('\n', at);
-  const auto end = text.find('\n', at);
-  return text.substr(start == std::string::npos ? 0 : start + 1,
-                     end - (start == std::string::npos ? 0 : start + 1));
+  const auto begin = start == std::string::npos ? 0 : start + 1;
+  return text.substr(begin, text.find('\n', at) - begin);
+}
+
+// The number right after `key` in `line` ("age p50 " -> 123.4), 0 if absent.
+double number_after(const std::string& line, const std::string& key) {
+  const auto at = line.find(key);
+  return at == std::string::npos ? 0.0 : std::stod(line.substr(at + key.size()));
+}
+// The number right before `key` ("12 too late" -> 12), 0 if absent.
+unsigned long long count_before(const std::string& line, const std::string& key) {
+  const auto at = line.find(key);
+  if (at == std::string::npos || at == 0) return 0;
+  const auto start = line.rfind(' ', at - 1);
+  return std::stoull(line.substr(start == std::string::npos ? 0 : start + 1));
+}
+
+void read_plant_log(const std::string& plant_log, RunFigures& f) {
+  const std::string text = read_text(plant_log);
+  f.rate_line = line_with(text, "stepped ");
+  f.timing_line = line_with(text, "@ ehs-plant:");
+  f.stepped = static_cast<unsigned long long>(number_after(f.rate_line, "stepped "));
+  f.loop_s = number_after(f.rate_line, " samples in ");
+  f.steps_per_s = f.loop_s > 0 ? static_cast<double>(f.stepped) / f.loop_s : 0.0;
+  f.received = count_before(f.timing_line, " received");
+  f.too_late = count_before(f.timing_line, " too late");
+  f.lost = count_before(f.timing_line, " lost");
+  f.p50_us = number_after(f.timing_line, "age p50 ");
+  f.p99_us = number_after(f.timing_line, ", p99 ");
+}
+
+// Reads /proc every kWatchPeriod until `running` says the run is over; the
+// last reading of each process is its figure.
+std::map<std::string, ProcStats> watch(const std::function<bool()>& running,
+                                       const std::function<std::map<std::string, pid_t>()>& pids) {
+  std::map<std::string, ProcStats> last;
+  while (running()) {
+    for (const auto& [svc, pid] : pids()) {
+      const ProcStats p = ehs::bench::read_proc(pid);
+      if (p.peak_rss_kb > 0) last[svc].merge(p);  // the last reading before it exits
+    }
+    std::this_thread::sleep_for(kWatchPeriod);
+  }
+  return last;
+}
+
+double steal_percent(double steal_s, std::chrono::steady_clock::time_point start) {
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpus = static_cast<double>(sysconf(_SC_NPROCESSORS_ONLN));
+  return wall > 0 ? 100.0 * steal_s / (wall * cpus) : 0.0;
+}
+
+RunFigures run_rig(const Bench& b, const std::string& dir) {
+  RunFigures f;
+  std::filesystem::create_directories(dir);
+  const std::string log = dir + "/rig.log";
+  const double steal0 = ehs::bench::steal_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  ChildProcess rig("ehs-rig",
+                   {std::string(EHS_RIG_BIN), "run", b.dir + "/scenario.pbtxt", "--rig", b.rig_file,
+                    "--domain", std::to_string(b.domain), "--keep", dir + "/run"},
+                   log);
+  f.services = watch([&rig] { return rig.running(); },
+                     [&log] {
+                       std::map<std::string, pid_t> pids;
+                       const std::string out = read_text(log);
+                       for (const char* svc : kServices) {
+                         const std::string key = std::string("started ") + svc + " (pid ";
+                         const auto at = out.find(key);
+                         if (at != std::string::npos) pids[svc] = std::stoi(out.substr(at + key.size()));
+                       }
+                       return pids;
+                     });
+  f.steal_pct = steal_percent(ehs::bench::steal_seconds() - steal0, start);
+  if (!rig.exited_ok()) {
+    f.failure = "ehs-rig " + rig.describe() + ":\n" + read_text(log);
+    return f;
+  }
+  read_plant_log(dir + "/run/ehs-plant.log", f);
+  f.ok = f.stepped > 0;
+  if (!f.ok) f.failure = "no 'stepped' line in " + dir + "/run/ehs-plant.log";
+  return f;
+}
+
+RunFigures run_floor(const Bench& b, const std::string& dir) {
+  RunFigures f;
+  std::filesystem::create_directories(dir);
+  const double steal0 = ehs::bench::steal_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  const double limit_s = b.seconds + kFloorGraceS;
+  std::vector<std::unique_ptr<ChildProcess>> ring;
+  for (int i = 3; i >= 0; --i) {  // plant last, as ehs-rig starts it
+    ring.push_back(std::make_unique<ChildProcess>(
+        kServices[i],
+        std::vector<std::string>{std::string(EHS_FLOOR_BIN), kFloorRoles[i], "--scenario",
+                                 b.dir + "/scenario.pbtxt", "--rig", b.rig_file, "--domain",
+                                 std::to_string(b.domain), "--duration", std::to_string(limit_s)},
+        dir + "/" + kServices[i] + ".log"));
+  }
+  f.services = watch(
+      [&ring] {
+        return std::any_of(ring.begin(), ring.end(), [](const auto& p) { return p->running(); });
+      },
+      [&ring] {
+        std::map<std::string, pid_t> pids;
+        for (const auto& p : ring) pids[p->name()] = p->pid();
+        return pids;
+      });
+  f.steal_pct = steal_percent(ehs::bench::steal_seconds() - steal0, start);
+  for (const auto& p : ring) {
+    if (!p->exited_ok()) {
+      f.failure += "floor " + p->name() + " " + p->describe() + ":\n" +
+                   read_text(dir + "/" + p->name() + ".log");
+    }
+  }
+  read_plant_log(dir + "/ehs-plant.log", f);
+  f.ok = f.failure.empty() && f.stepped > 0;
+  if (f.failure.empty() && !f.ok) f.failure = "no 'stepped' line in " + dir + "/ehs-plant.log";
+  return f;
+}
+
+void print_run(const char* what, const RunFigures& f) {
+  std::printf("%s:\n  %s\n  %s\n", what, f.rate_line.c_str(), f.timing_line.c_str());
+  std::printf("  %-15s %12s %12s %14s %14s\n", "service", "peak RSS MB", "CPU s", "CPU % of wall",
+              "ctx switches");
+  for (const auto& [svc, p] : f.services) {
+    std::printf("  %-15s %12.1f %12.2f %14.1f %14llu\n", svc.c_str(),
+                static_cast<double>(p.peak_rss_kb) / 1024.0, p.cpu_s,
+                f.loop_s > 0 ? 100.0 * p.cpu_s / f.loop_s : 0.0,
+                static_cast<unsigned long long>(p.context_switches()));
+  }
+  std::printf("  context switches per step (4 processes): %.1f\n", f.context_switches_per_step());
+  std::printf("  host steal time during the run: %.2f %%\n", f.steal_pct);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double ratio(double a, double b) { return b > 0 ? a / b : 0.0; }
+
+double late_percent(const RunFigures& f) {
+  return f.received + f.lost > 0
+             ? 100.0 * static_cast<double>(f.too_late + f.lost) / static_cast<double>(f.received + f.lost)
+             : 0.0;
+}
+
+// The pair table: lockstep compares steps/s, real time the loop latency.
+void print_pairs(const Bench& b, const std::vector<std::pair<RunFigures, RunFigures>>& pairs) {
+  const bool lockstep = b.mode != "realtime";
+  std::printf("\nrig vs floor, %zu alternated pairs (%s, %s, %g s each):\n", pairs.size(),
+              b.mode.c_str(), b.rig_file.c_str(), b.seconds);
+  if (lockstep) {
+    std::printf("  %4s %12s %12s %10s %12s %12s %8s %8s\n", "pair", "rig step/s", "floor step/s",
+                "rig/floor", "rig cs/step", "floor cs/st", "steal r", "steal f");
+  } else {
+    std::printf("  %4s %9s %9s %7s %9s %9s %7s %8s %8s %8s %8s\n", "pair", "rig p50", "floor p50",
+                "ratio", "rig p99", "floor p99", "ratio", "rig lt%", "floor lt%", "rig cs", "floor cs");
+  }
+  std::vector<double> c[8];
+  int n = 0;
+  for (const auto& [r, f] : pairs) {
+    ++n;
+    if (lockstep) {
+      std::printf("  %4d %12.0f %12.0f %10.3f %12.1f %12.1f %7.2f%% %7.2f%%\n", n, r.steps_per_s,
+                  f.steps_per_s, ratio(r.steps_per_s, f.steps_per_s), r.context_switches_per_step(),
+                  f.context_switches_per_step(), r.steal_pct, f.steal_pct);
+      c[0].push_back(r.steps_per_s);
+      c[1].push_back(f.steps_per_s);
+      c[2].push_back(ratio(r.steps_per_s, f.steps_per_s));
+    } else {
+      std::printf("  %4d %9.1f %9.1f %7.3f %9.1f %9.1f %7.3f %8.3f %8.3f %8.1f %8.1f\n", n, r.p50_us,
+                  f.p50_us, ratio(r.p50_us, f.p50_us), r.p99_us, f.p99_us, ratio(r.p99_us, f.p99_us),
+                  late_percent(r), late_percent(f), r.context_switches_per_step(),
+                  f.context_switches_per_step());
+      c[0].push_back(r.p50_us);
+      c[1].push_back(f.p50_us);
+      c[2].push_back(ratio(r.p50_us, f.p50_us));
+      c[5].push_back(r.p99_us);
+      c[6].push_back(f.p99_us);
+      c[7].push_back(ratio(r.p99_us, f.p99_us));
+    }
+    c[3].push_back(r.context_switches_per_step());
+    c[4].push_back(f.context_switches_per_step());
+  }
+  if (lockstep) {
+    std::printf("  %4s %12.0f %12.0f %10.3f %12.1f %12.1f\n", "med", median(c[0]), median(c[1]),
+                median(c[2]), median(c[3]), median(c[4]));
+  } else {
+    std::printf("  %4s %9.1f %9.1f %7.3f %9.1f %9.1f %7.3f %8s %8s %8.1f %8.1f\n", "med",
+                median(c[0]), median(c[1]), median(c[2]), median(c[5]), median(c[6]), median(c[7]),
+                "", "", median(c[3]), median(c[4]));
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rig_bench: speed, latency, RSS and CPU of the distributed rig"};
-  std::string mode = "lockstep", scenario_name = "condition1_nominal.pbtxt", rig_file;
-  double seconds = 20;
-  int domain = 90;
-  app.add_option("--mode", mode, "lockstep or realtime")->capture_default_str();
-  app.add_option("--seconds", seconds, "Scenario duration, s")->capture_default_str();
+  CLI::App app{"rig_bench: speed, latency, RSS and CPU of the distributed rig and of its floor"};
+  Bench b;
+  b.mode = "lockstep";
+  b.seconds = 20;
+  b.domain = 90;
+  std::string scenario_name = "condition1_nominal.pbtxt", keep_dir;
+  bool floor_only = false;
+  int pairs = 0;
+  app.add_option("--mode", b.mode, "lockstep or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--seconds", b.seconds, "Scenario duration, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--scenario", scenario_name, "Scenario file")->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain")->capture_default_str();
-  app.add_option("--rig", rig_file, "Rig config (default: rig/lockstep.pbtxt or rig/realtime.pbtxt)");
-  std::string keep_dir;
+  app.add_option("--domain", b.domain, "DDS domain")->check(CLI::Range(0, 232))->capture_default_str();
+  app.add_option("--rig", b.rig_file, "Rig config (default: rig/lockstep.pbtxt or rig/realtime.pbtxt)");
+  auto* floor_flag = app.add_flag("--floor", floor_only,
+                                  "Run the middleware's floor (floor_ring) instead of the rig");
+  app.add_option("--vs-floor", pairs, "Run N pairs, rig then floor, and print the ratios")
+      ->check(CLI::PositiveNumber)
+      ->excludes(floor_flag);
   app.add_option("--keep", keep_dir,
                  "Keep the run's files (service logs, traces, rig log) in this new directory");
   CLI11_PARSE(app, argc, argv);
@@ -108,75 +317,65 @@ int main(int argc, char** argv) {
                  keep_dir.c_str());
     return 2;
   }
-  if (rig_file.empty()) rig_file = mode == "realtime" ? "rig/realtime.pbtxt" : "rig/lockstep.pbtxt";
+  if (b.rig_file.empty()) b.rig_file = b.mode == "realtime" ? "rig/realtime.pbtxt" : "rig/lockstep.pbtxt";
+  try {
+    const ehs::config::RigConfig rig = ehs::services::load_rig_config(b.rig_file);
+    const bool realtime = rig.clock() == ehs::config::RigConfig::REAL_TIME;
+    if (realtime != (b.mode == "realtime")) {
+      std::fprintf(stderr, "rig_bench: --rig %s: its clock is %s, not --mode %s\n",
+                   b.rig_file.c_str(), realtime ? "REAL_TIME" : "LOCKSTEP", b.mode.c_str());
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rig_bench: %s\n", e.what());
+    return 2;
+  }
 
   char dir_pattern[] = "/tmp/rig-bench-XXXXXX";
-  const std::string dir = mkdtemp(dir_pattern);
+  b.dir = mkdtemp(dir_pattern);
   ehs::config::Scenario scenario = ehs::config::load_scenario(scenario_name);
-  scenario.set_duration_s(seconds);
+  scenario.set_duration_s(b.seconds);
   std::string text;
   google::protobuf::TextFormat::PrintToString(scenario, &text);
-  std::ofstream(dir + "/scenario.pbtxt") << text;
+  std::ofstream(b.dir + "/scenario.pbtxt") << text;
 
-  const std::string log = dir + "/rig.log";
-  const double steal_start_s = steal_seconds();
-  const auto wall_start = std::chrono::steady_clock::now();
-  ehs::services::ChildProcess rig(
-      "ehs-rig",
-      {std::string(EHS_RIG_BIN), "run", dir + "/scenario.pbtxt", "--rig", rig_file, "--domain",
-       std::to_string(domain), "--keep", dir + "/run"},
-      log);
-  std::map<std::string, long> pids;
-  std::map<std::string, ProcStats> last;
-  while (rig.running()) {
-    const std::string out = read_text(log);
-    for (const char* svc : {"ehs-plant", "ehs-filter", "ehs-controller", "ehs-supervisor"}) {
-      const std::string key = std::string("started ") + svc + " (pid ";
-      const auto at = out.find(key);
-      if (at != std::string::npos) pids[svc] = std::stol(out.substr(at + key.size()));
+  std::printf("rig_bench --mode %s --seconds %g --rig %s\n", b.mode.c_str(), b.seconds,
+              b.rig_file.c_str());
+  int status = 0;
+  auto check = [&status](const RunFigures& f) {
+    if (!f.ok) {
+      std::printf("run failed: %s\n", f.failure.c_str());
+      status = 1;
     }
-    for (const auto& [svc, pid] : pids) {
-      const ProcStats p = read_proc(pid);
-      if (p.peak_rss_kb > 0) last[svc] = p;  // the last reading before it exits
+    return f.ok;
+  };
+  if (pairs > 0) {
+    std::vector<std::pair<RunFigures, RunFigures>> results;
+    for (int i = 1; i <= pairs && status == 0; ++i) {
+      const std::string n = std::to_string(i);
+      RunFigures r = run_rig(b, b.dir + "/rig-" + n);
+      if (check(r)) print_run(("rig, pair " + n).c_str(), r);
+      RunFigures f = run_floor(b, b.dir + "/floor-" + n);
+      if (check(f)) print_run(("floor, pair " + n).c_str(), f);
+      if (status == 0) results.emplace_back(std::move(r), std::move(f));
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  const double steal_s = steal_seconds() - steal_start_s;
-  const double run_wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  const std::string out = read_text(log);
-  if (!rig.exited_ok()) {
-    std::printf("ehs-rig %s:\n%s\nrun files left in %s\n", rig.describe().c_str(), out.c_str(),
-                dir.c_str());
-    return 1;
-  }
-  const std::string plant_log = read_text(dir + "/run/ehs-plant.log");
-  std::printf("rig_bench --mode %s --seconds %g --rig %s\n", mode.c_str(), seconds,
-              rig_file.c_str());
-  std::printf("  %s\n", line_with(plant_log, "stepped").c_str());
-  std::printf("  %s\n", line_with(out, "@ ehs-plant").c_str());
-  std::printf("  %-15s %12s %12s %14s\n", "service", "peak RSS MB", "CPU s", "CPU % of wall");
-  const std::string rate_line = line_with(plant_log, "stepped");
-  double wall = seconds;
-  const auto in_at = rate_line.find(" in ");
-  if (in_at != std::string::npos) wall = std::stod(rate_line.substr(in_at + 4));
-  for (const auto& [svc, p] : last) {
-    std::printf("  %-15s %12.1f %12.2f %14.1f\n", svc.c_str(),
-                static_cast<double>(p.peak_rss_kb) / 1024.0, p.cpu_s, 100.0 * p.cpu_s / wall);
-  }
-  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-  std::printf("  host steal time during the run: %.2f s of %.1f s x %ld CPUs (%.2f %%)\n", steal_s,
-              run_wall_s, cpus, 100.0 * steal_s / (run_wall_s * static_cast<double>(cpus)));
-  if (keep_dir.empty()) {
-    std::filesystem::remove_all(dir);
+    if (!results.empty()) print_pairs(b, results);
   } else {
-    std::error_code same_filesystem;
-    std::filesystem::rename(dir, keep_dir, same_filesystem);
-    if (same_filesystem) {  // another file system: copy, then remove
-      std::filesystem::copy(dir, keep_dir, std::filesystem::copy_options::recursive);
-      std::filesystem::remove_all(dir);
-    }
-    std::printf("  run files kept in %s\n", keep_dir.c_str());
+    const RunFigures f = floor_only ? run_floor(b, b.dir + "/floor") : run_rig(b, b.dir + "/rig");
+    if (check(f)) print_run(floor_only ? "floor" : "rig", f);
   }
-  return 0;
+
+  if (keep_dir.empty() && status == 0) {
+    std::filesystem::remove_all(b.dir);
+  } else {
+    if (keep_dir.empty()) keep_dir = b.dir;
+    std::error_code same_filesystem;
+    if (keep_dir != b.dir) std::filesystem::rename(b.dir, keep_dir, same_filesystem);
+    if (same_filesystem) {  // another file system: copy, then remove
+      std::filesystem::copy(b.dir, keep_dir, std::filesystem::copy_options::recursive);
+      std::filesystem::remove_all(b.dir);
+    }
+    std::printf("run files kept in %s\n", keep_dir.c_str());
+  }
+  return status;
 }

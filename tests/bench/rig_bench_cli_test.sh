@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# rig_bench through its real command line: one short lockstep pair of the rig
+# and its floor (floor_ring) runs, both step every sample, and the pair table
+# and the per-run figures are printed; bad arguments are refused. Figures are
+# not judged here (benchmarks, docs/benchmarks.md): only that they exist.
+set -u
+bench="$1"
+domain=221
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+
+"$bench" --mode lockstep --seconds 1 --vs-floor 1 --domain $domain >"$tmp/out" 2>&1; rc=$?
+cat "$tmp/out"
+check "--vs-floor 1 exits 0" "[ $rc -eq 0 ]"
+check "the rig stepped every sample" "grep -A1 '^rig, pair 1:' '$tmp/out' | grep -q 'stepped 999 samples'"
+check "the floor stepped every sample" "grep -A1 '^floor, pair 1:' '$tmp/out' | grep -q 'stepped 999 samples'"
+check "the floor's plant judged its commands, none lost" "grep -A2 '^floor, pair 1:' '$tmp/out' | grep -Eq '@ ehs-plant: [0-9]+ received, .* 0 lost'"
+check "context switches per step for both" "[ \$(grep -c 'context switches per step (4 processes): [0-9]' '$tmp/out') -eq 2 ]"
+check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp/out' && grep -Eq '^ +med +[0-9]' '$tmp/out'"
+check "each floor process is listed" "[ \$(grep -A8 '^floor, pair 1:' '$tmp/out' | grep -cE '^  ehs-(plant|filter|controller|supervisor) ') -eq 4 ]"
+
+"$bench" --mode lockstep --seconds 1 --floor --vs-floor 1 >"$tmp/both" 2>&1; rc=$?
+check "--floor with --vs-floor is refused" "[ $rc -ne 0 ] && grep -q 'excludes' '$tmp/both'"
+"$bench" --mode fast >"$tmp/mode" 2>&1; rc=$?
+check "an unknown mode is refused" "[ $rc -ne 0 ] && grep -q 'fast' '$tmp/mode'"
+"$bench" --mode realtime --rig rig/lockstep.pbtxt --seconds 1 >"$tmp/clock" 2>&1; rc=$?
+check "a rig file whose clock is not the mode is refused" "[ $rc -eq 2 ] && grep -q 'clock' '$tmp/clock'"
+exit $fail
