@@ -12,7 +12,7 @@ add_library(ehs_controller STATIC
   control_law_switcher.cpp
 )
 target_include_directories(ehs_controller PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_controller PUBLIC ehs_proto PRIVATE ehs_warnings)
+target_link_libraries(ehs_controller PUBLIC ehs_proto ehs_common PRIVATE ehs_warnings)
 # sqrt/exp in the laws never need errno (arguments are clamped); without the
 # errno branch they inline. Results are unchanged.
 target_compile_options(ehs_controller PRIVATE -fno-math-errno)

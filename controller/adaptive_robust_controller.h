@@ -39,7 +39,6 @@ class AdaptiveRobustController final : public ControlLaw {
                            const config::PlantParams& nominal_model, double current_limit_ma,
                            double sample_time_s);
 
-  std::string_view name() const override { return variant_ == Variant::kNarc ? "narc" : "drc"; }
   void reset() override;
   ControlOutput update(const FilteredState& x, const ReferenceSample& ref, double dt_s) override;
   // Bumpless: the error at the switch, e0 + e1 (t - t0), is added to the

@@ -4,7 +4,6 @@
 // measurement and the reference, and may swap laws at a sample boundary.
 // Laws never read the clock: time arrives in the arguments.
 
-#include <string_view>
 
 #include "controller/control_output.h"
 #include "controller/filtered_state.h"
@@ -15,8 +14,6 @@ namespace ehs::control {
 class ControlLaw {
  public:
   virtual ~ControlLaw() = default;
-
-  virtual std::string_view name() const = 0;
 
   // Back to the initial internal state (integrators, estimates, observers).
   virtual void reset() = 0;

@@ -7,36 +7,32 @@
 // the switch asks to restart it from nominal.
 
 #include <memory>
-#include <string>
-#include <string_view>
 #include <vector>
 
 #include "controller/control_law.h"
+#include "controller/control_law_factory.h"
 #include "idl/ehs_config.pb.h"
 
 namespace ehs::control {
 
 class ControlLawSwitcher {
  public:
-  // Throws std::invalid_argument if `initial` is not a known law.
-  ControlLawSwitcher(const config::ControllerConfig& config, double sample_time_s,
-                     std::string_view initial);
+  ControlLawSwitcher(const config::ControllerConfig& config, double sample_time_s, LawId initial);
 
   ControlOutput update(const FilteredState& x, const ReferenceSample& ref, double dt_s) {
-    return active_->update(x, ref, dt_s);
+    return laws_[index(active_)]->update(x, ref, dt_s);
   }
 
-  // Throws std::invalid_argument naming an unknown law (the active law is unchanged).
-  void switch_to(std::string_view law, const FilteredState& x, const ReferenceSample& ref,
+  void switch_to(LawId law, const FilteredState& x, const ReferenceSample& ref,
                  double u_applied_ma, bool keep_state);
 
-  std::string_view active() const { return active_->name(); }
+  LawId active() const { return active_; }
   void reset();
 
  private:
-  std::vector<std::unique_ptr<ControlLaw>> laws_;
-  ControlLaw* active_ = nullptr;
-  ControlLaw* find(std::string_view name) const;
+  static std::size_t index(LawId id) { return static_cast<std::size_t>(id); }
+  std::vector<std::unique_ptr<ControlLaw>> laws_;  // in id order (control_laws())
+  LawId active_;
 };
 
 }  // namespace ehs::control

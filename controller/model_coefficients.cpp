@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/math_constants.h"
+
 namespace ehs::control {
 
 ModelCoefficients ModelCoefficients::from(const config::PlantParams& p) {
-  constexpr double kPi = 3.14159265358979323846;
   ModelCoefficients c;
   const double bore = p.bore_diameter_m();
   const double rod = p.rod_diameter_m();

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 
+#include "common/math_constants.h"
+
 namespace ehs::control {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
 }
 
 PidController::PidController(const config::PidGains& gains, double current_limit_ma,

@@ -16,7 +16,6 @@ class PidController final : public ControlLaw {
  public:
   PidController(const config::PidGains& gains, double current_limit_ma, double sample_time_s);
 
-  std::string_view name() const override { return "pid"; }
   void reset() override;
   ControlOutput update(const FilteredState& x, const ReferenceSample& ref, double dt_s) override;
   void take_over(const FilteredState& x, const ReferenceSample& ref, double u_applied_ma) override;

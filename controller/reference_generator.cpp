@@ -1,5 +1,6 @@
 #include "controller/reference_generator.h"
 
+#include "common/math_constants.h"
 #include "controller/smooth_step.h"
 
 #include <algorithm>
@@ -7,7 +8,6 @@
 
 namespace ehs::control {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
 }
 
 ReferenceGenerator::ReferenceGenerator(const config::Reference& ref) {

@@ -1,8 +1,9 @@
 #include "controller/sensor_filter.h"
 
+#include "common/math_constants.h"
+
 namespace ehs::control {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
 }
 
 SensorFilter::SensorFilter(const config::FilterParams& params, double sample_time_s)

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <sstream>
 
+#include "controller/control_law_factory.h"
+#include "supervisor/mode.h"
+
 namespace ehs::dashboard {
 namespace {
 
@@ -128,39 +131,23 @@ std::string ErrorTrend::sparkline() const {
   return out;
 }
 
+// The names come from the registries (supervisor/mode.h, controller/control_law_factory.h),
+// whose values are those of the wire enums.
 std::string mode_name(msg::SupervisorMode m) {
-  switch (m) {
-    case msg::MODE_INIT: return "INIT";
-    case msg::MODE_STANDBY: return "STANDBY";
-    case msg::MODE_ARMED: return "ARMED";
-    case msg::MODE_RUNNING: return "RUNNING";
-    case msg::MODE_HOLD: return "HOLD";
-    case msg::MODE_FAULT: return "FAULT";
-    case msg::MODE_ESTOP: return "ESTOP";
-  }
-  return "UNKNOWN";
+  const auto v = static_cast<int>(m);
+  if (v < 0 || v >= supervisor::kModeCount) return "UNKNOWN";
+  return std::string(supervisor::to_string(static_cast<supervisor::Mode>(v)));
 }
 
 std::string law_text(msg::ControlLawId id) {
-  switch (id) {
-    case msg::LAW_PID: return "pid";
-    case msg::LAW_DRC: return "drc";
-    case msg::LAW_NARC: return "narc";
-  }
-  return "unknown";
+  const control::ControlLawEntry* e = control::find_law_id(static_cast<std::uint32_t>(id));
+  return e != nullptr ? std::string(e->name) : "unknown";
 }
 
 std::string command_name(msg::ModeCommandKind k) {
-  switch (k) {
-    case msg::MODE_CMD_ARM: return "arm";
-    case msg::MODE_CMD_START: return "start";
-    case msg::MODE_CMD_HOLD: return "hold";
-    case msg::MODE_CMD_STOP: return "stop";
-    case msg::MODE_CMD_ESTOP: return "estop";
-    case msg::MODE_CMD_RESET: return "reset";
-    case msg::MODE_CMD_SWITCH_LAW: return "switch";
-  }
-  return "unknown";
+  const auto v = static_cast<int>(k);
+  if (v < 0 || v >= supervisor::kCommandKindCount) return "unknown";
+  return std::string(supervisor::to_string(static_cast<supervisor::CommandKind>(v)));
 }
 
 std::string json_string(const std::string& s) {

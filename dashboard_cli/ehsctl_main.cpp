@@ -23,6 +23,7 @@
 #include "dashboard_cli/dashboard_view.h"
 #include "services/app/rig_config.h"
 #include "services/topics/conversions.h"
+#include "supervisor/mode.h"
 
 namespace ehs::dashboard {
 namespace {
@@ -78,24 +79,16 @@ int run(const std::string& cmd, const Options& o) {
   DashboardClient client(rig, qos_file, cmd == "watch");
   const auto timeout = timeout_of(o);
 
-  struct CommandKind {
-    const char* name;
-    msg::ModeCommandKind kind;
-  };
-  static constexpr CommandKind kCommands[] = {
-      {"arm", msg::MODE_CMD_ARM},     {"start", msg::MODE_CMD_START},
-      {"hold", msg::MODE_CMD_HOLD},   {"stop", msg::MODE_CMD_STOP},
-      {"estop", msg::MODE_CMD_ESTOP}, {"reset", msg::MODE_CMD_RESET},
-      {"switch", msg::MODE_CMD_SWITCH_LAW}};
-  for (const CommandKind& c : kCommands) {
-    if (cmd != c.name) continue;
+  // The mode commands by their names in supervisor/mode.h (values of ModeCommandKind).
+  if (const auto kind = supervisor::parse_command_kind(cmd)) {
+    const auto wire_kind = static_cast<msg::ModeCommandKind>(*kind);
     msg::ControlLawId law = msg::LAW_NARC;
     std::string what = cmd;
-    if (c.kind == msg::MODE_CMD_SWITCH_LAW) {
-      law = *services::law_id(o.law);  // CLI11 checked the name
+    if (*kind == supervisor::CommandKind::kSwitchLaw) {
+      law = services::to_msg(control::parse_law(o.law));  // CLI11 checked the name
       what += " " + o.law + (o.reset_estimates ? " --reset-estimates" : "");
     }
-    const auto ack = client.command(c.kind, law, o.reset_estimates, timeout);
+    const auto ack = client.command(wire_kind, law, o.reset_estimates, timeout);
     if (!ack) {
       no_supervisor(o, rig);
       return kExitNoSupervisor;
@@ -171,9 +164,9 @@ int main(int argc, char** argv) {
   app.add_subcommand("estop", "Emergency stop: valve null, latched until reset");
   app.add_subcommand("reset", "Clear a latched FAULT or ESTOP (then arm and start)");
   CLI::App* sw = app.add_subcommand("switch", "Switch the control law bumplessly");
-  sw->add_option("law", o.law, "pid, drc or narc")
+  sw->add_option("law", o.law, ehs::control::known_law_names())
       ->required()
-      ->check(CLI::IsMember({"pid", "drc", "narc"}));
+      ->check(CLI::IsMember(ehs::control::control_law_names()));
   sw->add_flag("--reset-estimates", o.reset_estimates,
                "Restart the incoming law from nominal (default: keep its estimates)");
   app.add_subcommand("faults", "Latched fault history");

@@ -9,7 +9,7 @@ add_library(ehs_plant_sim STATIC
   open_loop.cpp
 )
 target_include_directories(ehs_plant_sim PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_plant_sim PUBLIC ehs_config ehs_proto PRIVATE ehs_warnings)
+target_link_libraries(ehs_plant_sim PUBLIC ehs_proto PRIVATE ehs_common ehs_warnings)
 # sqrt never sees a negative argument here (cylinder_model.h), so the errno
 # path it would otherwise check after every call is dead weight. The RK4
 # stages are one latency-bound scalar chain: SLP vectorisation only pairs p1
@@ -18,4 +18,4 @@ target_compile_options(ehs_plant_sim PRIVATE -fno-math-errno -fno-tree-slp-vecto
 
 # Step-halving study of the integrator sub-step (docs/plant-model.md).
 add_executable(plant_step_halving step_halving_main.cpp)
-target_link_libraries(plant_step_halving PRIVATE ehs_plant_sim ehs_warnings)
+target_link_libraries(plant_step_halving PRIVATE ehs_plant_sim ehs_common ehs_warnings)

@@ -4,11 +4,9 @@
 #include <cmath>
 #include <limits>
 
-namespace ehs::plant {
-namespace {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
-}  // namespace
+#include "common/math_constants.h"
 
+namespace ehs::plant {
 LoadForce::LoadForce(const config::LoadProfile& profile) : constant_n_(profile.constant_n()) {
   steps_.reserve(static_cast<std::size_t>(profile.step_size()));
   for (const auto& s : profile.step()) steps_.push_back({s.time_s(), s.force_n()});

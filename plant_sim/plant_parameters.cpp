@@ -6,10 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/math_constants.h"
+
 namespace ehs::plant {
 namespace {
-constexpr double kPi = 3.141592653589793238462643383280;
-constexpr double kTwoPi = 2.0 * kPi;
 
 std::string fmt(double v) {
   char buf[32];

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/math_constants.h"
 #include "idl/ehs_config.pb.h"
 #include "plant_sim/hydraulic_plant.h"
 
@@ -21,7 +22,6 @@ namespace {
 
 constexpr double kSampleTime = 1e-3;     // the control period, s
 constexpr double kDuration = 2.0;        // s
-constexpr double kPi = 3.141592653589793;
 constexpr double kPositionBound = 1e-9;  // m: "converged" (docs/plant-model.md)
 constexpr double kPressureBound = 5.0;   // Pa
 
@@ -79,7 +79,7 @@ int main() {
   sn->set_amplitude_n(1000.0);
   sn->set_frequency_hz(5.0);
   cases.push_back({"u = 3 sin(2 pi 2 t) mA, load 1 kN sine + 2 kN step", true,
-                   [](int, double t) { return 3.0 * std::sin(2.0 * kPi * 2.0 * t); }, sine_load});
+                   [](int, double t) { return 3.0 * std::sin(ehs::kTwoPi * 2.0 * t); }, sine_load});
   // A controller fed by noisy sensors: a smooth command plus a new random
   // jitter every sample, which keeps exciting the hydraulic mode.
   std::vector<double> jitter;
@@ -87,7 +87,7 @@ int main() {
   std::normal_distribution<double> normal;
   for (int i = 0; i < 2000; ++i) jitter.push_back(0.3 * normal(jitter_rng));
   const auto jittered = [jitter](int k, double t) {
-    return 3.0 * std::sin(2.0 * kPi * 2.0 * t) + jitter[static_cast<std::size_t>(k)];
+    return 3.0 * std::sin(ehs::kTwoPi * 2.0 * t) + jitter[static_cast<std::size_t>(k)];
   };
   cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag on", true, jittered, {}});
   cases.push_back({"u = 3 sin(2 pi 2 t) + N(0, 0.3^2) mA per sample, lag off", false, jittered, {}});

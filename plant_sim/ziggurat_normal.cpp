@@ -2,10 +2,11 @@
 
 #include <cmath>
 
+#include "common/math_constants.h"
+
 namespace ehs::plant {
 namespace {
 
-constexpr double kPi = 3.141592653589793238462643383280;
 
 double f(double x) { return std::exp(-0.5 * x * x); }
 

@@ -16,26 +16,17 @@ void add(const control::Vec3& v, google::protobuf::RepeatedField<double>* out) {
   for (const double a : v) out->Add(a);
 }
 
-void check_law(std::string_view law) {
-  const auto& names = control::control_law_names();
-  if (std::find(names.begin(), names.end(), law) == names.end()) {
-    throw std::invalid_argument("unknown control law '" + std::string(law) + "'");
-  }
-}
-
 }  // namespace
 
 ParameterSet parameter_set(const config::Scenario& scenario, std::string_view law) {
-  check_law(law);
+  const control::ControlLawEntry& entry = control::law_entry(control::parse_law(law));
   ParameterSet p;
   const auto nominal = control::ModelCoefficients::from(scenario.controller().nominal_model());
   const auto truth = control::ModelCoefficients::from(scenario.plant());
   for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) add(*v, p.mutable_nominal());
   for (const auto* v : {&truth.ag, &truth.ah1, &truth.ah2}) add(*v, p.mutable_truth());
-  const config::RobustGains* gains = nullptr;
-  if (law == "narc") gains = &scenario.controller().narc();
-  if (law == "drc") gains = &scenario.controller().drc();
-  if (gains != nullptr) {
+  if (entry.robust_gains != nullptr) {
+    const config::RobustGains* gains = entry.robust_gains(scenario.controller());
     // The same boxes AdaptiveRobustController projects onto.
     const double f = gains->parameter_bound_fraction();
     for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) {
@@ -65,7 +56,7 @@ SimRecorder::SimRecorder(RecordWriter& writer, const config::Scenario& scenario,
     : writer_(writer),
       law_(std::move(law)),
       load_mass_kg_(scenario.plant().load_mass_kg()) {
-  check_law(law_);
+  control::parse_law(law_);  // throws std::invalid_argument for an unknown law
 }
 
 void SimRecorder::record(const sim::LoopSample& s) {

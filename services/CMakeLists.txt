@@ -41,7 +41,8 @@ add_library(ehs_rig_base STATIC
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)
 target_include_directories(ehs_rig_base PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto PRIVATE ehs_warnings)
+target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto ehs_common ehs_controller
+  PRIVATE ehs_warnings)
 
 # --- No DDS: the loop logic of each process over the pub/sub interface.
 add_library(ehs_rig_nodes STATIC

@@ -25,17 +25,22 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
   plant::SensorModel sensors(scenario.sensor());
   control::SensorFilter filter(scenario.filter(), dt);
   control::ReferenceGenerator reference(scenario.reference());
-  control::ControlLawSwitcher law(scenario.controller(), dt, law_name);
+  control::ControlLawSwitcher law(scenario.controller(), dt, control::parse_law(law_name));
   supervisor::Supervisor guard(scenario.supervisor(), limit);
   guard.force_running(std::string(law_name));
   supervisor::SupervisorInput guard_in;
   TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
 
   // Scheduled switches, as sample indices (a switch acts at a sample boundary).
-  std::vector<std::pair<std::uint64_t, const config::LawSwitch*>> switches;
+  struct Switch {
+    std::uint64_t k;
+    control::LawId law;
+    bool keep_estimates;
+  };
+  std::vector<Switch> switches;
   for (const auto& sw : scenario.law_switch()) {
-    control::require_known_law(sw.law());
-    switches.emplace_back(static_cast<std::uint64_t>(std::llround(sw.time_s() / dt)), &sw);
+    switches.push_back({static_cast<std::uint64_t>(std::llround(sw.time_s() / dt)),
+                        control::parse_law(sw.law()), sw.keep_estimates()});
   }
   std::size_t next_switch = 0;
   double u_previous = 0.0;
@@ -49,9 +54,9 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
     s.sensor = sensors.sample(s.truth, t, k);
     s.filtered = filter.filter(s.sensor);
     s.reference = reference.at(t);
-    while (next_switch < switches.size() && switches[next_switch].first <= k) {
-      const config::LawSwitch& sw = *switches[next_switch++].second;
-      law.switch_to(sw.law(), s.filtered, s.reference, u_previous, sw.keep_estimates());
+    while (next_switch < switches.size() && switches[next_switch].k <= k) {
+      const Switch& sw = switches[next_switch++];
+      law.switch_to(sw.law, s.filtered, s.reference, u_previous, sw.keep_estimates);
     }
     s.control = law.update(s.filtered, s.reference, dt);
     guard_in.t = t;

@@ -65,6 +65,15 @@ class RunRecording {
   ehs::recording::SimRecorder recorder_;
 };
 
+// Throws ConfigError naming `where` and the known laws.
+void require_law(const std::string& law, const std::string& where) {
+  try {
+    ehs::control::parse_law(law);
+  } catch (const std::invalid_argument& e) {
+    throw ehs::config::ConfigError(where, 0, "", e.what());
+  }
+}
+
 void print_metrics(const ehs::sim::RunResult& r) {
   const auto& m = r.metrics;
   std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
@@ -99,7 +108,8 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run one scenario and write its per-sample trace");
   run->add_option("--scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
       ->capture_default_str();
-  run->add_option("--controller", law, "Control law: pid, drc or narc")->capture_default_str();
+  run->add_option("--controller", law, "Control law: " + ehs::control::known_law_names())
+      ->capture_default_str();
   run->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
       ->capture_default_str();
   run->add_flag("--noise", noise, "Switch the standard sensor noise on");
@@ -153,6 +163,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (run->parsed()) {
+      require_law(law, "--controller");
       auto scenario = ehs::config::load_scenario(scenario_file);
       ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &scenario);
       if (noise) scenario.mutable_sensor()->set_noise_enabled(true);

@@ -9,6 +9,7 @@
 #include <ostream>
 #include <thread>
 
+#include "common/number_text.h"
 #include "config/config_loader.h"
 #include "sim/paper_table1.h"
 
@@ -70,11 +71,6 @@ namespace {
 std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
-}
-std::string exact_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 }  // namespace

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <ostream>
 
+#include "common/number_text.h"
+
 namespace ehs::sim {
 
 TraceWriter::TraceWriter(std::ostream& out) : out_(out) {
@@ -18,12 +20,10 @@ void TraceWriter::write(const LoopSample& s) {
                            tel.theta[3], tel.theta[4], tel.theta[5], tel.theta[6], tel.theta[7],
                            tel.theta[8], s.load_force_n, s.true_xb3, s.sensor.x1, s.sensor.x2,
                            s.filtered.p1, s.filtered.p2, s.truth.spool_ma};
-  char buf[32];
   bool first = true;
   for (double v : values) {
-    std::snprintf(buf, sizeof buf, "%.17g", v);
     if (!first) out_ << ',';
-    out_ << buf;
+    out_ << ExactNumber(v).c_str();
     first = false;
   }
   out_ << '\n';

@@ -4,9 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "common/math_constants.h"
+
 namespace ehs::sim {
 namespace {
-constexpr double kTwoPi = 6.28318530717958647692;
 constexpr double kMillimetresPerMetre = 1e3;
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 constexpr double kSaturationTolerance = 1e-9;  // relative, for "at the limit"

@@ -1,5 +1,6 @@
 # The supervisor: mode state machine, limiters, safe state, miss policy.
-# Pure C++: links the config schema, never Fast DDS (services/ owns it).
+# Pure C++: links the config schema and the law registry (controller/), never
+# Fast DDS (services/ owns it).
 add_library(ehs_supervisor STATIC
   current_saturation.cpp
   fallback_position_hold.cpp
@@ -16,4 +17,4 @@ add_library(ehs_supervisor STATIC
   transition_table.cpp
 )
 target_include_directories(ehs_supervisor PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_supervisor PUBLIC ehs_proto ehs_config PRIVATE ehs_warnings)
+target_link_libraries(ehs_supervisor PUBLIC ehs_proto ehs_config PRIVATE ehs_controller ehs_warnings)

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "controller/control_law_factory.h"
 #include "supervisor/time_text.h"
 
 namespace ehs::supervisor {
@@ -227,7 +228,7 @@ std::string rejection(const MachineState& s, const ModeCommand& cmd, const Machi
 }  // namespace
 
 const std::vector<std::string>& built_in_laws() {
-  static const std::vector<std::string> laws = {"pid", "drc", "narc"};
+  static const std::vector<std::string> laws = control::control_law_names();
   return laws;
 }
 

@@ -58,7 +58,7 @@ struct MachineStep : MachineEffects {
   MachineState next;
 };
 
-// "pid", "drc", "narc": the laws of controller/control_law_factory.h.
+// Every law of controller/control_law_factory.h, by name.
 const std::vector<std::string>& built_in_laws();
 
 MachineStep step(const MachineState& state, const MachineInputs& in);

@@ -6,6 +6,7 @@
 
 #include "config/config_error.h"
 #include "config/config_loader.h"
+#include "controller/control_law_factory.h"
 #include "supervisor/mode_machine.h"
 
 namespace ehs::supervisor {
@@ -41,6 +42,11 @@ void check_supervisor_config(const config::SupervisorConfig& c, const std::strin
   for (int i = 0; i < c.law_size(); ++i) {
     const std::string field = "law[" + std::to_string(i) + "]";
     if (c.law(i).empty()) throw config::ConfigError(origin, 0, field, "empty law name");
+    if (control::find_law(c.law(i)) == nullptr) {
+      throw config::ConfigError(origin, 0, field,
+                                "unknown control law '" + c.law(i) +
+                                    "' (known: " + control::known_law_names() + ")");
+    }
     if (!seen.insert(c.law(i)).second) {
       throw config::ConfigError(origin, 0, field, "law '" + c.law(i) + "' is listed twice");
     }

@@ -3,7 +3,7 @@
 # One 1 ms plant step at the default sub-step.
 add_executable(bench_plant plant_step_bench.cpp)
 target_include_directories(bench_plant PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(bench_plant PRIVATE ehs_plant_sim benchmark::benchmark ehs_warnings)
+target_link_libraries(bench_plant PRIVATE ehs_plant_sim ehs_common benchmark::benchmark ehs_warnings)
 
 # One NARC / DRC / PID update, and whole 20 s closed-loop runs (real-time factor).
 add_executable(bench_core core_bench.cpp)

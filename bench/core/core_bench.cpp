@@ -18,7 +18,7 @@ constexpr double kT = 1e-3;
 
 void law_step(benchmark::State& state, const char* law_name) {
   const ehs::config::Scenario s = ehs::config::load_scenario("condition2_sudden_load.pbtxt");
-  auto law = ehs::control::make_control_law(law_name, s.controller(), kT);
+  auto law = ehs::control::make_control_law(ehs::control::parse_law(law_name), s.controller(), kT);
   const ehs::control::ReferenceGenerator ref(s.reference());
   // A realistic operating point that moves, so no branch is predicted for free.
   ehs::control::FilteredState x;

@@ -6,18 +6,18 @@
 
 #include <cmath>
 
+#include "common/math_constants.h"
 #include "idl/ehs_config.pb.h"
 #include "plant_sim/hydraulic_plant.h"
 
 namespace {
 
 constexpr double kSampleTime = 1e-3;  // s
-constexpr double kTwoPi = 6.283185307179586;
 
 // A sine-driven valve (mA) keeps the piston moving inside the stroke, with
 // the spool crossing zero, like a tracking run.
 double valve_current(long k) {
-  return 3.0 * std::sin(kTwoPi * 0.5 * kSampleTime * static_cast<double>(k));
+  return 3.0 * std::sin(ehs::kTwoPi * 0.5 * kSampleTime * static_cast<double>(k));
 }
 
 void run(benchmark::State& state, const ehs::config::PlantParams& params,

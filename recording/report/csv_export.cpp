@@ -1,5 +1,7 @@
 #include "recording/report/csv_export.h"
 
+#include "common/number_text.h"
+
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/message.h>
 
@@ -17,11 +19,6 @@ using google::protobuf::FieldDescriptor;
 using google::protobuf::Message;
 using google::protobuf::Reflection;
 
-std::string number(double v) {
-  std::array<char, 32> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.17g", v);
-  return buf.data();
-}
 
 // Quotes a string cell when it holds a separator, a quote or a line break (RFC 4180).
 std::string quoted(const std::string& s) {
@@ -39,9 +36,9 @@ std::string scalar(const Message& m, const FieldDescriptor* f, int index) {
   const bool rep = f->is_repeated();
   switch (f->cpp_type()) {
     case FieldDescriptor::CPPTYPE_DOUBLE:
-      return number(rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f));
+      return exact_number(rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f));
     case FieldDescriptor::CPPTYPE_FLOAT:
-      return number(rep ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f));
+      return exact_number(rep ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f));
     case FieldDescriptor::CPPTYPE_INT64:
       return std::to_string(rep ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f));
     case FieldDescriptor::CPPTYPE_UINT64:

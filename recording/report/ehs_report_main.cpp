@@ -23,6 +23,7 @@
 #include <CLI/CLI.hpp>
 
 #include "recording/record_kind.h"
+#include "common/number_text.h"
 #include "recording/recording.h"
 #include "recording/recording_error.h"
 #include "recording/report/csv_export.h"
@@ -54,9 +55,7 @@ rec::Recording load(const std::string& path) {
 
 std::string json_number(double v) {
   if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+  return ehs::exact_number(v);
 }
 
 std::string json_string(const std::string& s) {

@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "common/number_text.h"
 #include "recording/report/timing_report.h"
 
 namespace ehs::recording::report {
@@ -16,13 +17,8 @@ namespace {
 constexpr int kThetaCount = 9;  // [a1 a2 1 | a3 a4 a5 | a6 a7 a8]
 constexpr double kMillimetresPerMetre = 1e3;
 
-std::string number(double v) {
-  std::array<char, 32> buf{};
-  std::snprintf(buf.data(), buf.size(), "%.17g", v);
-  return buf.data();
-}
 
-std::string optional_number(const std::optional<double>& v) { return v ? number(*v) : ""; }
+std::string optional_number(const std::optional<double>& v) { return v ? exact_number(*v) : ""; }
 
 std::optional<double> at(const google::protobuf::RepeatedField<double>& v, int i) {
   if (i < v.size()) return v.Get(i);
@@ -58,9 +54,9 @@ std::size_t write_plot_series(const Recording& recording, std::ostream& out) {
     const auto u = applied_u.find(q.seq());
     std::optional<double> e_mm;
     if (x1) e_mm = (q.xd() - *x1) * kMillimetresPerMetre;
-    out << number(q.t()) << ',' << number(q.xd()) << ',' << optional_number(x1) << ','
-        << optional_number(e_mm) << ',' << number(u != applied_u.end() ? u->second : q.u_ma())
-        << ',' << (q.has_dhat() ? number(q.dhat()) : "") << ',' << optional_number(d_true);
+    out << exact_number(q.t()) << ',' << exact_number(q.xd()) << ',' << optional_number(x1) << ','
+        << optional_number(e_mm) << ',' << exact_number(u != applied_u.end() ? u->second : q.u_ma())
+        << ',' << (q.has_dhat() ? exact_number(q.dhat()) : "") << ',' << optional_number(d_true);
     for (int i = 0; i < kThetaCount; ++i) out << ',' << optional_number(at(q.theta(), i));
     out << "\n";
     ++rows;
@@ -84,7 +80,7 @@ void write_parameter_table(const Recording& recording, std::ostream& out) {
 std::size_t write_loop_latencies(const Recording& recording, std::ostream& out) {
   const auto ages = publish_ages_us(recording, Record::kCommand);
   out << "latency_us\n";
-  for (const double a : ages) out << number(a) << "\n";
+  for (const double a : ages) out << exact_number(a) << "\n";
   return ages.size();
 }
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "config/config_loader.h"
+#include "controller/control_law_factory.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/cpu_wakeup_latency.h"
 #include "services/app/rig_config.h"
@@ -63,7 +64,9 @@ void add_service_options(CLI::App& app, ServiceOptions& o, bool with_trace, bool
   app.add_option("--health-file", o.health_file,
                  "Keep this file fresh while every input delivers (for container health checks)");
   if (with_law) {
-    app.add_option("--controller", o.law, "Control law: pid, drc or narc")->capture_default_str();
+    app.add_option("--controller", o.law, "Control law: " + control::known_law_names())
+        ->capture_default_str()
+        ->check(CLI::IsMember(control::control_law_names()));
   }
 }
 
@@ -85,10 +88,6 @@ ServiceConfig configure_service(const ServiceOptions& o) {
   c.qos_file = config::resolve_config_path(c.rig.qos_profile_file());
   if (access(c.qos_file.c_str(), R_OK) != 0) {
     throw config::ConfigError(c.qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
-  }
-  if (!law_id(o.law)) {
-    throw config::ConfigError("--controller", 0, "controller",
-                              "unknown control law \"" + o.law + "\" (expected pid, drc or narc)");
   }
   c.settings = make_loop_settings(c.scenario, c.rig);
   return c;

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/number_text.h"
+
 namespace ehs::services {
 namespace {
 
@@ -28,7 +30,7 @@ class CsvOut {
     out_.open(path);
     if (!out_) throw std::runtime_error(path + ": cannot open for writing");
   }
-  void num(double v) { sep() << fmt(v); }
+  void num(double v) { sep() << ExactNumber(v).c_str(); }
   void count(unsigned long long v) { sep() << v; }
   void end() {
     out_ << '\n';
@@ -45,11 +47,6 @@ class CsvOut {
     if (!first_) out_ << ',';
     first_ = false;
     return out_;
-  }
-  static const char* fmt(double v) {
-    static thread_local char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
   }
   static constexpr std::size_t kBufferBytes = 1 << 18;
   std::string path_;

@@ -68,7 +68,7 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
   raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
   ServiceReporter report(dds, kName);
   auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
-  ControllerNode node(c.scenario, c.settings, o.law, *out);
+  ControllerNode node(c.scenario, c.settings, control::parse_law(o.law), *out);  // CLI-checked
   // Queued as each request goes out and written by a thread of its own:
   // constant memory over any run length, no formatting in the loop.
   std::unique_ptr<QueuedControllerTrace> trace;

@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 
 #include "config/config_loader.h"
+#include "controller/control_law_factory.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
@@ -88,7 +89,9 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run one scenario through the rig");
   run->add_option("scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
       ->required();
-  run->add_option("--controller", law, "Control law: pid, drc or narc")->capture_default_str();
+  run->add_option("--controller", law, "Control law: " + ehs::control::known_law_names())
+      ->capture_default_str()
+      ->check(CLI::IsMember(ehs::control::control_law_names()));
   run->add_flag("--noise", noise, "Switch the standard sensor noise on");
   run->add_option("--out", out_file, "Per-sample trace CSV (the format of ehs-sim run --out)");
   run->add_option("--keep", keep, "Keep the run's files (configs, records, logs) in this directory");
@@ -130,10 +133,6 @@ int main(int argc, char** argv) {
     if (access(qos_file.c_str(), R_OK) != 0) {
       throw ehs::config::ConfigError(qos_file, 0, "qos_profile_file",
                                      "cannot read the QoS profile file");
-    }
-    if (run->parsed() && !svc::law_id(law)) {
-      throw ehs::config::ConfigError("--controller", 0, "controller",
-                                     "unknown control law \"" + law + "\" (expected pid, drc or narc)");
     }
   } catch (const ehs::config::ConfigError& e) {
     std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";

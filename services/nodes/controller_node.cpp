@@ -1,31 +1,17 @@
 #include "services/nodes/controller_node.h"
 
-#include <stdexcept>
 
 #include "services/nodes/relay_admission.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
 
 namespace ehs::services {
-namespace {
-
-msg::ControlLawId checked_law_id(std::string_view name) {
-  const auto id = law_id(name);
-  if (!id) {
-    throw std::invalid_argument("unknown control law \"" + std::string(name) +
-                                "\" (expected pid, drc or narc)");
-  }
-  return *id;
-}
-
-}  // namespace
 
 ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSettings& settings,
-                               std::string_view law, Publisher<msg::ValveRequest>& out)
+                               control::LawId law, Publisher<msg::ValveRequest>& out)
     : settings_(settings),
       out_(out),
       law_(scenario.controller(), settings.sample_time_s, law),
-      law_id_(checked_law_id(law)),
       reference_(scenario.reference()),
       monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns) {}
 
@@ -37,14 +23,13 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   const control::ReferenceSample r = reference_.at(f.t);
   if (pending_law_) {
     // At this sample boundary, from this sample's state: bumpless.
-    law_.switch_to(law_name(*pending_law_), f, r, last_u_ma_, pending_keep_state_);
-    law_id_ = *pending_law_;
+    law_.switch_to(*pending_law_, f, r, last_u_ma_, pending_keep_state_);
     pending_law_.reset();
   }
   control::ControlOutput u = law_.update(f, r, settings_.sample_time_s);
   last_u_ma_ = u.u_ma;
   if (inject_at_s_ && f.t >= *inject_at_s_) u.u_ma = inject_u_ma_;
-  last_ = to_msg(u, r, law_id_, answer_stamp(m.stamp(), now_ns));
+  last_ = to_msg(u, r, to_msg(law_.active()), answer_stamp(m.stamp(), now_ns));
   out_.publish(*last_);
   if (trace_sink_) {
     trace_sink_({f.seq, f, r, u});
@@ -65,16 +50,16 @@ void ControllerNode::on_filtered_deadline(std::uint64_t total, std::int64_t /*no
 
 void ControllerNode::on_status(const msg::SupervisorStatus& m, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
-  const msg::ControlLawId law = m.active_law();
+  const std::optional<control::LawId> law = law_from_msg(m.active_law());
   if (!seen_switches_) {
     seen_switches_ = m.law_switches();
-    if (m.mode() == msg::MODE_INIT || law == law_id_) return;
+    if (m.mode() == msg::MODE_INIT || law == law_.active()) return;
   } else {
     if (m.law_switches() <= *seen_switches_) return;
     seen_switches_ = m.law_switches();
   }
-  if (law_name(law) == "unknown") return;
-  pending_law_ = law;
+  if (!law) return;
+  pending_law_ = *law;
   pending_keep_state_ = !m.reset_estimates();
 }
 
@@ -86,7 +71,7 @@ void ControllerNode::inject_request_fault(double t_s, double u_ma) {
 
 std::string ControllerNode::active_law() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return std::string(law_.active());
+  return std::string(control::law_name(law_.active()));
 }
 
 bool ControllerNode::received_any() const {

@@ -46,9 +46,8 @@ struct ControllerTraceRow {
 
 class ControllerNode {
  public:
-  // Throws std::invalid_argument for an unknown law name.
   ControllerNode(const config::Scenario& scenario, const LoopSettings& settings,
-                 std::string_view law, Publisher<msg::ValveRequest>& out);
+                 control::LawId law, Publisher<msg::ValveRequest>& out);
 
   void on_filtered(const msg::FilteredState& m, std::int64_t now_ns);
   void on_filtered_liveliness(bool alive, std::int64_t now_ns);
@@ -72,9 +71,8 @@ class ControllerNode {
   const LoopSettings settings_;
   Publisher<msg::ValveRequest>& out_;
   control::ControlLawSwitcher law_;
-  msg::ControlLawId law_id_;
   std::optional<std::uint32_t> seen_switches_;
-  std::optional<msg::ControlLawId> pending_law_;
+  std::optional<control::LawId> pending_law_;
   bool pending_keep_state_ = true;
   double last_u_ma_ = 0.0;
   std::optional<double> inject_at_s_;

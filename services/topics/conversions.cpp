@@ -127,20 +127,19 @@ bool is_finite(const msg::ValveCommand& m) {
   return finite_stamp(m.stamp()) && std::isfinite(m.u_ma());
 }
 
+std::optional<control::LawId> law_from_msg(std::uint32_t id) {
+  if (const control::ControlLawEntry* e = control::find_law_id(id)) return e->id;
+  return std::nullopt;
+}
+
 std::optional<msg::ControlLawId> law_id(std::string_view name) {
-  if (name == "pid") return msg::LAW_PID;
-  if (name == "drc") return msg::LAW_DRC;
-  if (name == "narc") return msg::LAW_NARC;
+  if (const control::ControlLawEntry* e = control::find_law(name)) return to_msg(e->id);
   return std::nullopt;
 }
 
 std::string_view law_name(msg::ControlLawId id) {
-  switch (id) {
-    case msg::LAW_PID: return "pid";
-    case msg::LAW_DRC: return "drc";
-    case msg::LAW_NARC: return "narc";
-  }
-  return "unknown";
+  const control::ControlLawEntry* e = control::find_law_id(static_cast<std::uint32_t>(id));
+  return e != nullptr ? e->name : "unknown";
 }
 
 }  // namespace ehs::services

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "controller/control_law_factory.h"
 #include "controller/control_output.h"
 #include "controller/filtered_state.h"
 #include "controller/reference_sample.h"
@@ -40,7 +41,10 @@ bool is_finite(const msg::FilteredState& m);
 bool is_finite(const msg::ValveRequest& m);
 bool is_finite(const msg::ValveCommand& m);
 
-// "pid" | "drc" | "narc" (the names of controller/control_law_factory.h).
+// Laws travel as ids (controller/control_law_factory.h); a wire value
+// without a row is nullopt.
+inline msg::ControlLawId to_msg(control::LawId id) { return static_cast<msg::ControlLawId>(id); }
+std::optional<control::LawId> law_from_msg(std::uint32_t id);
 std::optional<msg::ControlLawId> law_id(std::string_view name);
 std::string_view law_name(msg::ControlLawId id);
 

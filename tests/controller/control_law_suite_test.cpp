@@ -13,11 +13,11 @@ namespace {
 
 constexpr double kT = 1e-3;
 
-class EveryLaw : public ::testing::TestWithParam<const char*> {
+class EveryLaw : public ::testing::TestWithParam<ControlLawEntry> {
  protected:
   std::unique_ptr<ControlLaw> make() {
     config::ControllerConfig cfg;
-    return make_control_law(GetParam(), cfg, kT);
+    return make_control_law(GetParam().id, cfg, kT);
   }
   static FilteredState state(int k) {
     FilteredState f;
@@ -30,7 +30,11 @@ class EveryLaw : public ::testing::TestWithParam<const char*> {
   }
 };
 
-TEST_P(EveryLaw, HasItsName) { EXPECT_EQ(make()->name(), GetParam()); }
+TEST_P(EveryLaw, IsFoundByItsNameAndId) {
+  EXPECT_EQ(find_law(GetParam().name), &law_entry(GetParam().id));
+  EXPECT_EQ(find_law_id(static_cast<std::uint32_t>(GetParam().id)), &law_entry(GetParam().id));
+  EXPECT_EQ(parse_law(GetParam().name), GetParam().id);
+}
 
 TEST_P(EveryLaw, ResetRestoresTheInitialBehaviourExactly) {
   auto law = make();
@@ -53,11 +57,25 @@ TEST_P(EveryLaw, OutputIsFiniteAndWithinTheLimit) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Laws, EveryLaw, ::testing::Values("pid", "drc", "narc"));
+INSTANTIATE_TEST_SUITE_P(Laws, EveryLaw, ::testing::ValuesIn(control_laws()),
+                         [](const auto& p) { return std::string(p.param.name); });
 
-TEST(ControlLawFactory, UnknownNameIsRejectedWithTheKnownOnes) {
+TEST(ControlLawRegistry, RowsAreInIdOrderWithDistinctNames) {
+  // The switcher indexes its laws by id; the wire carries the id.
+  const auto& laws = control_laws();
+  for (std::size_t i = 0; i < laws.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(laws[i].id), i);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_NE(laws[i].name, laws[j].name);
+  }
+  EXPECT_EQ(known_law_names(), "pid, drc, narc");
+  EXPECT_EQ(find_law("NARC"), nullptr);
+  EXPECT_EQ(find_law(""), nullptr);
+  EXPECT_EQ(find_law_id(static_cast<std::uint32_t>(laws.size())), nullptr);
+}
+
+TEST(ControlLawRegistry, UnknownNameIsRejectedWithTheKnownOnes) {
   try {
-    make_control_law("lqr", config::ControllerConfig(), kT);
+    parse_law("lqr");
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("'lqr'"), std::string::npos);

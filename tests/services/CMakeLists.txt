@@ -11,6 +11,14 @@ ehs_add_test(services_base_test
   LIBS ehs_rig_base
   LABELS unit)
 
+# The registries (laws, modes, commands) against their enums in the IDL.
+ehs_add_test(services_vocabulary_test
+  SOURCES vocabulary_test.cpp
+  LIBS ehs_rig_base ehs_supervisor
+  LABELS unit)
+target_compile_definitions(services_vocabulary_test PRIVATE
+  EHS_TOPICS_IDL="${CMAKE_SOURCE_DIR}/idl/ehs_topics.idl")
+
 ehs_add_test(services_loop_test
   SOURCES rig_loop_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core

@@ -40,7 +40,7 @@ struct Rig {
         settings(make_loop_settings(s, config::RigConfig())),
         plant(s, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
         filter(s, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(s, settings, "narc", bus.publisher<msg::ValveRequest>(topics::kValveRequest)) {
+        controller(s, settings, control::LawId::kNarc, bus.publisher<msg::ValveRequest>(topics::kValveRequest)) {
     bus.subscribe<msg::SensorSample>(topics::kSensorSample,
                                      [this](const msg::SensorSample& m, std::int64_t now) {
                                        filter.on_sensor(m, now);

@@ -39,7 +39,7 @@ struct Rig {
       : settings(make_loop_settings(scenario, rig_config)),
         plant(scenario, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
         filter(scenario, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(scenario, settings, law, bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
+        controller(scenario, settings, control::parse_law(law), bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
         supervisor(scenario, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
                    bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus)) {
     controller.keep_trace(true);

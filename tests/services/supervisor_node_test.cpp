@@ -33,7 +33,7 @@ struct Rig {
       : settings(make_loop_settings(s, config::RigConfig())),
         plant(s, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
         filter(s, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(s, settings, law, bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
+        controller(s, settings, control::parse_law(law), bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
         supervisor(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
                    bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus), start,
                    &bus.publisher<msg::ModeAck>(topics::kModeAck)) {
