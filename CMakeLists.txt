@@ -44,7 +44,7 @@ function(ehs_add_parts)
   endforeach()
 endfunction()
 
-ehs_add_parts(common idl config plant_sim controller supervisor recording sim)
+ehs_add_parts(common idl config plant_sim controller supervisor run recording sim)
 
 if(EHS_BUILD_DDS)
   find_package(fastcdr REQUIRED)

@@ -15,10 +15,10 @@ add_library(ehs_recording STATIC
 target_include_directories(ehs_recording PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_recording PUBLIC ehs_proto PRIVATE ZLIB::ZLIB ehs_warnings)
 
-# ehs-sim runs recorded in the same format. Links the simulator (sim/, added
-# after this folder; CMake resolves the target at generation), still no DDS.
+# ehs-sim runs recorded in the same format, from the loop samples of run/
+# (never the simulator itself), still no DDS.
 add_library(ehs_sim_recording STATIC sim_recorder.cpp)
-target_link_libraries(ehs_sim_recording PUBLIC ehs_recording ehs_sim_core ehs_controller
+target_link_libraries(ehs_sim_recording PUBLIC ehs_recording ehs_run ehs_controller
   PRIVATE ehs_warnings)
 
 add_subdirectory(report)

@@ -59,7 +59,7 @@ SimRecorder::SimRecorder(RecordWriter& writer, const config::Scenario& scenario,
   control::parse_law(law_);  // throws std::invalid_argument for an unknown law
 }
 
-void SimRecorder::record(const sim::LoopSample& s) {
+void SimRecorder::record(const run::LoopSample& s) {
   // ehs-sim publishes nothing: origin and publish times are 0.
   writer_.write(make_record(to_record(s.sensor, 0, 0)));
   writer_.write(make_record(to_record(s.filtered, 0, 0)));
@@ -91,8 +91,8 @@ void SimRecorder::record(const sim::LoopSample& s) {
   writer_.write(make_record(g));
 }
 
-sim::SampleCallback SimRecorder::callback() {
-  return [this](const sim::LoopSample& s) { record(s); };
+run::SampleCallback SimRecorder::callback() {
+  return [this](const run::LoopSample& s) { record(s); };
 }
 
 }  // namespace ehs::recording

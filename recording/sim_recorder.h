@@ -11,7 +11,7 @@
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_recording.pb.h"
 #include "recording/record_writer.h"
-#include "sim/closed_loop.h"
+#include "run/loop_sample.h"
 
 namespace ehs::recording {
 
@@ -38,10 +38,10 @@ class SimRecorder {
   SimRecorder(RecordWriter& writer, const config::Scenario& scenario, std::string law);
 
   // Writes the five records of one loop sample.
-  void record(const sim::LoopSample& s);
+  void record(const run::LoopSample& s);
 
-  // For sim::RunOptions::on_sample.
-  sim::SampleCallback callback();
+  // For sim::RunOptions::on_sample (ehs-sim).
+  run::SampleCallback callback();
 
  private:
   RecordWriter& writer_;

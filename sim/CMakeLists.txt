@@ -1,7 +1,7 @@
-# The in-process closed loop, its metrics and the ehs-sim CLI.
-add_library(ehs_sim_core STATIC closed_loop.cpp tracking_metrics.cpp table1.cpp trace_writer.cpp)
+# The in-process closed loop, Table 1 and the ehs-sim CLI (metrics: run/).
+add_library(ehs_sim_core STATIC closed_loop.cpp table1.cpp trace_writer.cpp)
 target_include_directories(ehs_sim_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_sim_core PUBLIC ehs_plant_sim ehs_controller ehs_supervisor ehs_config ehs_common Threads::Threads
+target_link_libraries(ehs_sim_core PUBLIC ehs_run ehs_plant_sim ehs_controller ehs_supervisor ehs_config ehs_common Threads::Threads
   PRIVATE ehs_warnings)
 
 add_executable(ehs-sim ehs_sim_main.cpp)

@@ -29,7 +29,7 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
   supervisor::Supervisor guard(scenario.supervisor(), limit);
   guard.force_running(std::string(law_name));
   supervisor::SupervisorInput guard_in;
-  TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
+  run::TrackingMetricsAccumulator metrics(reference.fundamental_hz(), options.settle_time_s, limit);
 
   // Scheduled switches, as sample indices (a switch acts at a sample boundary).
   struct Switch {

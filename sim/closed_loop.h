@@ -15,35 +15,19 @@
 #include <string>
 #include <string_view>
 
-#include "controller/control_output.h"
-#include "controller/filtered_state.h"
-#include "controller/reference_sample.h"
 #include "idl/ehs_config.pb.h"
-#include "plant_sim/plant_state.h"
-#include "plant_sim/sensor_sample.h"
-#include "sim/tracking_metrics.h"
+#include "run/loop_sample.h"
+#include "run/tracking_metrics.h"
 
 namespace ehs::sim {
 
-// Everything known about one sample, for traces and recordings.
-struct LoopSample {
-  std::uint64_t k = 0;
-  double t = 0.0;
-  control::ReferenceSample reference;
-  plant::PlantState truth;        // true plant state at t_k
-  double load_force_n = 0.0;      // true fL at t_k
-  double true_xb3 = 0.0;          // true (A1 p1 - A2 p2)/m
-  plant::SensorSample sensor;
-  control::FilteredState filtered;
-  control::ControlOutput control;
-  double u_applied_ma = 0.0;      // what the plant holds over [t_k, t_k + T)
-};
-
-using SampleCallback = std::function<void(const LoopSample&)>;
+using run::LoopSample;
+using run::SampleCallback;
+using run::TrackingMetrics;
 
 struct RunOptions {
-  double settle_time_s = 1.0;      // start of the "after the transient" error window
-  SampleCallback on_sample;        // optional, called once per sample
+  double settle_time_s = run::kDefaultSettleTimeS;  // start of the "after the transient" window
+  SampleCallback on_sample;                         // optional, called once per sample
 };
 
 struct RunResult {

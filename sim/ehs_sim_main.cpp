@@ -57,7 +57,7 @@ class RunRecording {
                const std::string& law, const ehs::recording::SimRunInfo& info)
       : writer_(path, ehs::recording::sim_header(scenario, law, info)),
         recorder_(writer_, scenario, law) {}
-  ehs::sim::SampleCallback callback() { return recorder_.callback(); }
+  ehs::run::SampleCallback callback() { return recorder_.callback(); }
   void finish() { writer_.close(); }
 
  private:
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
       const auto info = run_info(gains);
       const auto entries = ehs::sim::run_table1(
           cases,
-          [&](const ehs::sim::Table1Case& c) {
+          [&](const ehs::run::Table1Case& c) {
             if (record_dir.empty()) return ehs::sim::run_closed_loop(c.scenario, c.law).metrics;
             const std::size_t i = static_cast<std::size_t>(&c - cases.data());
             RunRecording rec(files[i], c.scenario, c.law, info);
@@ -176,13 +176,13 @@ int main(int argc, char** argv) {
       auto out = open_output(out_file);
       ehs::sim::TraceWriter writer(out);
       std::unique_ptr<RunRecording> rec;
-      ehs::sim::SampleCallback record;
+      ehs::run::SampleCallback record;
       if (!record_file.empty()) {
         rec = std::make_unique<RunRecording>(record_file, scenario, law, run_info(gains));
         record = rec->callback();
       }
       ehs::sim::RunOptions options;
-      options.on_sample = [&writer, &record](const ehs::sim::LoopSample& s) {
+      options.on_sample = [&writer, &record](const ehs::run::LoopSample& s) {
         writer.write(s);
         if (record) record(s);
       };

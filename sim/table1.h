@@ -9,16 +9,13 @@
 #include <vector>
 
 #include "idl/ehs_config.pb.h"
-#include "sim/tracking_metrics.h"
+#include "run/table1_case.h"
+#include "run/tracking_metrics.h"
 
 namespace ehs::sim {
 
-struct Table1Case {
-  int condition = 0;        // 1..3, the paper's numbering
-  std::string law;          // pid, drc, narc
-  bool noisy = false;       // standard sensor noise on
-  config::Scenario scenario;
-};
+using run::Table1Case;
+using run::TrackingMetrics;
 
 struct Table1Entry {
   int condition = 0;

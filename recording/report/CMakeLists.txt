@@ -1,5 +1,5 @@
 # ehs-report: reports and plots from recordings (docs/recording.md). The
-# metrics reuse the simulator's accumulator, so this links ehs_sim_core (no DDS).
+# metrics reuse the accumulator of ehs-sim and the rig (run/), no DDS.
 add_library(ehs_report_core STATIC
   csv_export.cpp
   event_log.cpp
@@ -11,7 +11,7 @@ add_library(ehs_report_core STATIC
   timing_report.cpp
 )
 target_include_directories(ehs_report_core PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_report_core PUBLIC ehs_recording ehs_sim_core ehs_controller ehs_common
+target_link_libraries(ehs_report_core PUBLIC ehs_recording ehs_run ehs_controller ehs_common
   PRIVATE ehs_warnings)
 
 # Plots are drawn by Debian's python3-matplotlib from CSV exports; the script is

@@ -27,7 +27,7 @@ RecordingMetrics tracking_metrics(const Recording& recording, const MetricsOptio
 
   const config::Scenario& scenario = recording.header.scenario();
   const control::ReferenceGenerator reference(scenario.reference());
-  sim::TrackingMetricsAccumulator acc(reference.fundamental_hz(), options.settle_time_s,
+  run::TrackingMetricsAccumulator acc(reference.fundamental_hz(), options.settle_time_s,
                                       scenario.controller().current_limit_ma());
   RecordingMetrics out;
   out.true_position = true;

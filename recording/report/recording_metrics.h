@@ -1,7 +1,7 @@
 #pragma once
 // The paper's Table 1 metrics (M, mu, phi, plus max |u| and saturation) from a
 // recording, computed by the same accumulator ehs-sim uses in the run
-// (sim/tracking_metrics.h), on the same samples in the same order, so the two
+// (run/tracking_metrics.h), on the same samples in the same order, so the two
 // agree to the last bit for an ehs-sim recording.
 //
 // Per valve-request record (in file order, each seq once): xd from the request;
@@ -12,18 +12,18 @@
 #include <cstdint>
 
 #include "recording/recording.h"
-#include "sim/closed_loop.h"
-#include "sim/tracking_metrics.h"
+#include "run/loop_sample.h"
+#include "run/tracking_metrics.h"
 
 namespace ehs::recording::report {
 
 struct MetricsOptions {
   // Start of the "after the transient" window, as ehs-sim's default.
-  double settle_time_s = sim::RunOptions{}.settle_time_s;
+  double settle_time_s = run::kDefaultSettleTimeS;
 };
 
 struct RecordingMetrics {
-  sim::TrackingMetrics metrics;
+  run::TrackingMetrics metrics;
   bool true_position = false;    // x1 from ground truth for every sample used
   bool applied_current = false;  // u from valve commands for every sample used
   std::uint64_t skipped_no_position = 0;  // requests with no truth or sensor record

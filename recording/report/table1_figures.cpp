@@ -5,18 +5,18 @@
 
 namespace ehs::recording::report {
 
-std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
+std::vector<std::string> table1_recording_files(const std::vector<run::Table1Case>& cases,
                                                 const std::string& dir) {
   std::vector<std::string> files;
   files.reserve(cases.size());
-  for (const sim::Table1Case& c : cases) {
+  for (const run::Table1Case& c : cases) {
     files.push_back(dir + "/" + c.scenario.name() + "_" + c.law + (c.noisy ? "_noise" : "") +
                     ".ehsrec");
   }
   return files;
 }
 
-void write_table1_figures(const std::vector<sim::Table1Case>& cases,
+void write_table1_figures(const std::vector<run::Table1Case>& cases,
                           const std::vector<std::string>& files, const std::string& dir) {
   const PlotScript plot = default_plot_script();
   for (const bool noisy : {false, true}) {

@@ -6,18 +6,18 @@
 #include <string>
 #include <vector>
 
-#include "sim/table1.h"
+#include "run/table1_case.h"
 
 namespace ehs::recording::report {
 
 // DIR/<scenario>_<law>[_noise].ehsrec for every case, in case order.
-std::vector<std::string> table1_recording_files(const std::vector<sim::Table1Case>& cases,
+std::vector<std::string> table1_recording_files(const std::vector<run::Table1Case>& cases,
                                                 const std::string& dir);
 
 // Per condition and noise case: DIR/<scenario>[_noise]_compare.png (PID, DRC
 // and NARC overlaid) and the full figure set of the NARC run in
 // DIR/<scenario>[_noise]_narc/. Throws RecordingError or PlotError.
-void write_table1_figures(const std::vector<sim::Table1Case>& cases,
+void write_table1_figures(const std::vector<run::Table1Case>& cases,
                           const std::vector<std::string>& files, const std::string& dir);
 
 }  // namespace ehs::recording::report

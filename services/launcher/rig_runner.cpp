@@ -68,16 +68,16 @@ struct Reports {
   std::map<std::string, msg::TimingStats> finals;  // key: service + topic
 };
 
-std::vector<sim::LoopSample> join_records(const config::Scenario& scenario,
+std::vector<run::LoopSample> join_records(const config::Scenario& scenario,
                                           const std::vector<PlantTraceRow>& plant,
                                           const std::vector<ControllerTraceRow>& ctrl) {
   const control::ReferenceGenerator reference(scenario.reference());
   std::map<std::uint64_t, const ControllerTraceRow*> by_k;
   for (const ControllerTraceRow& r : ctrl) by_k[r.k] = &r;
-  std::vector<sim::LoopSample> out;
+  std::vector<run::LoopSample> out;
   out.reserve(plant.size());
   for (const PlantTraceRow& p : plant) {
-    sim::LoopSample s;
+    run::LoopSample s;
     s.k = p.k;
     s.t = p.t;
     s.truth = p.truth;
@@ -330,9 +330,9 @@ RigRunResult run_rig(const RigRunRequest& req) {
   result.samples = join_records(req.scenario, read_plant_trace(plant_record),
                                 read_controller_trace(controller_record));
   const control::ReferenceGenerator reference(req.scenario.reference());
-  sim::TrackingMetricsAccumulator metrics(reference.fundamental_hz(), sim::RunOptions{}.settle_time_s,
+  run::TrackingMetricsAccumulator metrics(reference.fundamental_hz(), run::kDefaultSettleTimeS,
                                           req.scenario.controller().current_limit_ma());
-  for (const sim::LoopSample& s : result.samples) {
+  for (const run::LoopSample& s : result.samples) {
     metrics.add(s.t, s.reference.xd, s.truth.x1, s.u_applied_ma);
   }
   result.metrics = metrics.result();

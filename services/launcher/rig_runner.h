@@ -16,8 +16,8 @@
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_rig.pb.h"
 #include "idl/ehs_topics.h"
-#include "sim/closed_loop.h"
-#include "sim/tracking_metrics.h"
+#include "run/loop_sample.h"
+#include "run/tracking_metrics.h"
 
 namespace ehs::services {
 
@@ -43,8 +43,8 @@ struct RigRunRequest {
 };
 
 struct RigRunResult {
-  std::vector<sim::LoopSample> samples;  // one per plant sample, ehs-sim's LoopSample
-  sim::TrackingMetrics metrics;
+  std::vector<run::LoopSample> samples;  // one per plant sample, ehs-sim's LoopSample
+  run::TrackingMetrics metrics;
   std::vector<msg::TimingStats> stats;   // final report of every service and input topic
   // A service whose final report never reached the launcher over DDS (1 run
   // in 8-15 for one service on a loaded host, cause not found; see

@@ -63,7 +63,7 @@ void remove_work_dir(const std::string& dir) {
 }
 
 void print_metrics(const std::string& scenario, const std::string& law,
-                   const ehs::sim::TrackingMetrics& m) {
+                   const ehs::run::TrackingMetrics& m) {
   std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
               "max|u| = %.3f mA, saturated = %.2f %%\n",
               scenario.c_str(), law.c_str(), m.max_error_mm, m.mean_error_mm, m.phase_lag_deg,
@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
       const unsigned base = rig.domain_id();
       const auto entries = ehs::sim::run_table1(
           cases,
-          [&](const ehs::sim::Table1Case& c) {
+          [&](const ehs::run::Table1Case& c) {
             svc::RigRunRequest req;
             req.scenario = c.scenario;
             req.law = c.law;

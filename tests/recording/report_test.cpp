@@ -79,8 +79,8 @@ TEST(RecordingMetrics, EqualTheMetricsComputedInTheRun) {
     scenario.mutable_sensor()->set_noise_enabled(c.noise);
     const RecordedRun run = record_run(dir, scenario, c.law);
     const report::RecordingMetrics rm = report::tracking_metrics(run.recording);
-    const sim::TrackingMetrics& a = rm.metrics;
-    const sim::TrackingMetrics& b = run.in_run.metrics;
+    const run::TrackingMetrics& a = rm.metrics;
+    const run::TrackingMetrics& b = run.in_run.metrics;
     EXPECT_EQ(a.samples, 2000U);
     EXPECT_EQ(a.samples, b.samples);
     expect_same(a.max_error_mm, b.max_error_mm, "M");
@@ -140,7 +140,7 @@ TEST(RecordingMetrics, ARigRecordingUsesTheMeasuredPositionAndSaysSo) {
   EXPECT_FALSE(rm.applied_current);
   EXPECT_EQ(rm.skipped_duplicates, 1U);
   EXPECT_EQ(rm.skipped_no_position, 1U);  // seq 2 has no sensor record
-  sim::TrackingMetricsAccumulator expected(0.1, report::MetricsOptions{}.settle_time_s,
+  run::TrackingMetricsAccumulator expected(0.1, report::MetricsOptions{}.settle_time_s,
                                            config::ControllerConfig{}.current_limit_ma());
   expected.add(0.0, 0.003, 0.001, 1.0);
   expected.add(0.001, 0.001, 0.002, -2.0);

@@ -84,22 +84,22 @@ struct Rig {
   bool controller_dead = false;
 };
 
-std::vector<sim::LoopSample> reference_run(const config::Scenario& s, const char* law) {
-  std::vector<sim::LoopSample> out;
+std::vector<run::LoopSample> reference_run(const config::Scenario& s, const char* law) {
+  std::vector<run::LoopSample> out;
   sim::RunOptions options;
-  options.on_sample = [&out](const sim::LoopSample& x) { out.push_back(x); };
+  options.on_sample = [&out](const run::LoopSample& x) { out.push_back(x); };
   sim::run_closed_loop(s, law, options);
   return out;
 }
 
 // Bit-for-bit comparison of the rig's traces with ehs-sim's samples.
-void expect_identical(const std::vector<sim::LoopSample>& want,
+void expect_identical(const std::vector<run::LoopSample>& want,
                       const std::vector<PlantTraceRow>& plant,
                       const std::vector<ControllerTraceRow>& ctrl) {
   ASSERT_EQ(plant.size(), want.size());
   ASSERT_EQ(ctrl.size(), want.size());
   for (std::size_t k = 0; k < want.size(); ++k) {
-    const sim::LoopSample& w = want[k];
+    const run::LoopSample& w = want[k];
     ASSERT_EQ(plant[k].k, k);
     ASSERT_EQ(plant[k].t, w.t) << k;
     ASSERT_EQ(plant[k].truth.x1, w.truth.x1) << k;

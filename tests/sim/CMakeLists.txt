@@ -1,5 +1,5 @@
 ehs_add_test(sim_tests
-  SOURCES closed_loop_test.cpp determinism_test.cpp lyapunov_test.cpp tracking_metrics_test.cpp
+  SOURCES closed_loop_test.cpp determinism_test.cpp lyapunov_test.cpp
   LIBS ehs_sim_core ehs_config
   LABELS unit)
 

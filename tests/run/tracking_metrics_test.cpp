@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/tracking_metrics.h"
+#include "run/tracking_metrics.h"
 
-namespace ehs::sim {
+namespace ehs::run {
 namespace {
 
 TEST(TrackingMetrics, LagOfADelayedSineAndErrorStatistics) {
@@ -89,4 +89,4 @@ TEST(TrackingMetrics, RotatedPhaseStaysAccurateOverALongRun) {
 }
 
 }  // namespace
-}  // namespace ehs::sim
+}  // namespace ehs::run

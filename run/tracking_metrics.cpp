@@ -1,4 +1,4 @@
-#include "sim/tracking_metrics.h"
+#include "run/tracking_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "common/math_constants.h"
 
-namespace ehs::sim {
+namespace ehs::run {
 namespace {
 constexpr double kMillimetresPerMetre = 1e3;
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
@@ -89,4 +89,4 @@ TrackingMetrics TrackingMetricsAccumulator::result() const {
   return m;
 }
 
-}  // namespace ehs::sim
+}  // namespace ehs::run

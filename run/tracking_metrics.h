@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-namespace ehs::sim {
+namespace ehs::run {
 
 struct TrackingMetrics {
   double max_error_mm = 0.0;               // M
@@ -46,4 +46,4 @@ class TrackingMetricsAccumulator {
   int since_sync_ = 0;  // samples since cos_, sin_ were computed directly; 0 = never
 };
 
-}  // namespace ehs::sim
+}  // namespace ehs::run
