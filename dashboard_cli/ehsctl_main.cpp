@@ -21,6 +21,7 @@
 #include "config/config_loader.h"
 #include "dashboard_cli/dashboard_client.h"
 #include "dashboard_cli/dashboard_view.h"
+#include "services/app/cli_checks.h"
 #include "services/app/rig_config.h"
 #include "services/topics/conversions.h"
 #include "supervisor/mode.h"
@@ -34,6 +35,9 @@ constexpr int kExitUsage = 2;
 constexpr int kExitRejected = 3;
 constexpr int kExitNoSupervisor = 4;
 constexpr std::size_t kTrendLength = 60;
+// --timeout: from a millisecond (the wait's resolution) to an hour.
+constexpr double kMinTimeoutS = 1e-3;
+constexpr double kMaxTimeoutS = 3600.0;
 // watch: after the first status, gather the other topics for this long before the first screen.
 constexpr std::chrono::milliseconds kFirstScreenWait{300};
 
@@ -141,14 +145,15 @@ int main(int argc, char** argv) {
   Options o;
   CLI::App app{"ehsctl: operate and watch the distributed EHS rig (docs/ehsctl.md)"};
   app.require_subcommand(1);
-  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)");
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)")
+      ->check(ehs::services::domain_id_check());
   app.add_option("--rig", o.rig, "Rig config file: transport and discovery, as the services")
       ->capture_default_str();
   app.add_option("--qos", o.qos, "Fast DDS XML profile file (overrides the rig config)");
   app.add_flag("--json", o.json, "Print JSON (one object per line) for scripts");
   app.add_option("--timeout", o.timeout_s, "Seconds to wait for the supervisor")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(ehs::services::finite_range(ehs::dashboard::kMinTimeoutS, ehs::dashboard::kMaxTimeoutS));
   app.fallthrough();
   app.add_subcommand("status", "Mode, active law, fault and counters");
   CLI::App* watch = app.add_subcommand("watch", "Live view, several refreshes a second");

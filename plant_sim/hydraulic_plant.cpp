@@ -150,8 +150,14 @@ void HydraulicPlant::reset() {
 
 double HydraulicPlant::true_xb3() const { return xb3(params_, state_); }
 
-void HydraulicPlant::step(double u_ma, double dt_s) {
+double HydraulicPlant::applied_current_ma(double u_ma) const {
+  if (!std::isfinite(u_ma)) return 0.0;
+  return std::clamp(u_ma, -params_.rated_current_ma, params_.rated_current_ma);
+}
+
+void HydraulicPlant::step(double requested_u_ma, double dt_s) {
   if (!(dt_s > 0.0)) throw std::invalid_argument("HydraulicPlant::step: dt must be > 0");
+  const double u_ma = applied_current_ma(requested_u_ma);
   if (!params_.valve_lag) {
     // Without the lag the spool fields report the opening the flows see.
     state_.spool_ma = u_ma;

@@ -30,8 +30,13 @@ class HydraulicPlant {
   // Back to the initial condition at t = 0.
   void reset();
 
-  // Advances by dt_s (> 0) holding u_ma constant.
+  // Advances by dt_s (> 0) holding applied_current_ma(u_ma) constant.
   void step(double u_ma, double dt_s);
+
+  // The current the valve coil actually carries for a requested u: clamped to
+  // +-rated_current_ma, and 0 (null) for a non-finite request. Defence in
+  // depth: whoever sent u, the cylinder sees no more than the real valve gives.
+  double applied_current_ma(double u_ma) const;
 
   const PlantState& state() const { return state_; }
   double time() const { return t_; }

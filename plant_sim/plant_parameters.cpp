@@ -39,6 +39,7 @@ PlantParameters PlantParameters::from_config(const config::PlantParams& cfg) {
   p.two_zeta_wn = 2.0 * cfg.valve().damping() * wn;
   p.friction = FrictionModel::from_config(cfg.friction());
   p.substep_s = cfg.integration_substep_s();
+  p.rated_current_ma = cfg.valve_rated_current_ma();
 
   if (!(p.a2 > 0.0)) {
     throw std::invalid_argument("plant.rod_diameter_m " + fmt(cfg.rod_diameter_m()) +

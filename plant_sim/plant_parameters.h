@@ -35,6 +35,7 @@ struct PlantParameters {
   bool valve_lag = true;      // 2nd-order spool lag on (else spool = u)
   double wn2 = 0.0;           // valve wn^2, 1/s^2
   double two_zeta_wn = 0.0;   // valve 2*zeta*wn, 1/s
+  double rated_current_ma = 0.0;  // the valve opens no further than +-this, mA
   FrictionModel friction;
   double substep_s = 0.0;     // configured RK4 sub-step, s
   PlantState initial;         // initial condition (see above)

@@ -12,6 +12,7 @@
 
 #include "config/config_loader.h"
 #include "controller/control_law_factory.h"
+#include "services/app/cli_checks.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/cpu_wakeup_latency.h"
 #include "services/app/rig_config.h"
@@ -55,9 +56,11 @@ void add_service_options(CLI::App& app, ServiceOptions& o, bool with_trace, bool
   app.add_flag("--noise", o.noise, "Switch the standard sensor noise on");
   app.add_option("--rig", o.rig, "Rig config file (clock, transport, discovery, timing)")
       ->capture_default_str();
-  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)");
+  app.add_option("--domain", o.domain, "DDS domain id (overrides the rig config)")
+      ->check(domain_id_check());
   app.add_option("--qos", o.qos, "Fast DDS XML profile file (overrides the rig config)");
-  app.add_option("--duration", o.duration_s, "Stop after this many wall-clock seconds (0 = never)");
+  app.add_option("--duration", o.duration_s, "Stop after this many wall-clock seconds (0 = never)")
+      ->check(finite_range(0.0, kMaxWallTimeS));
   if (with_trace) {
     app.add_option("--trace-out", o.trace_out, "Write this process's run record (CSV) when done");
   }

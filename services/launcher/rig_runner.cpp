@@ -6,18 +6,21 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 #include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <iostream>
 #include <thread>
 
 #include <google/protobuf/text_format.h>
 
+#include "config/config_error.h"
 #include "controller/reference_generator.h"
 #include "services/app/trace_files.h"
 #include "services/launcher/child_process.h"
@@ -66,6 +69,7 @@ struct Reports {
   std::mutex mu;
   std::map<std::string, msg::ServiceState> states;
   std::map<std::string, msg::TimingStats> finals;  // key: service + topic
+  std::optional<msg::SupervisorStatus> supervisor;  // its newest status
 };
 
 std::vector<run::LoopSample> join_records(const config::Scenario& scenario,
@@ -99,6 +103,34 @@ std::vector<run::LoopSample> join_records(const config::Scenario& scenario,
 }
 
 }  // namespace
+
+std::uint64_t rig_bytes_per_sample() {
+  return sizeof(PlantTraceRow) + sizeof(ControllerTraceRow) + sizeof(run::LoopSample);
+}
+
+std::uint64_t physical_memory_bytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGESIZE);
+  if (pages <= 0 || page <= 0) return 0;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page);
+}
+
+void check_run_fits_in_memory(const config::Scenario& scenario, const std::string& file,
+                              std::uint64_t memory_bytes) {
+  const double samples = std::ceil(scenario.duration_s() / scenario.sample_time_s());
+  const double per_sample = static_cast<double>(rig_bytes_per_sample());
+  if (samples * per_sample <= static_cast<double>(memory_bytes)) return;
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  const double max_s =
+      std::floor(static_cast<double>(memory_bytes) / per_sample) * scenario.sample_time_s();
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%.6g s is %.6g samples; ehs-rig keeps %.0f bytes per sample in memory at the end "
+                "of a run, more than this machine's %.3g GiB: at most %.6g s",
+                scenario.duration_s(), samples, per_sample,
+                static_cast<double>(memory_bytes) / kGiB, max_s);
+  throw config::ConfigError(file, 0, "duration_s", text);
+}
 
 std::string own_directory() {
   char buf[4096];
@@ -147,9 +179,17 @@ RigRunResult run_rig(const RigRunRequest& req) {
         reports.finals[m.service().to_string() + " " + m.topic().to_string()] = m;
       });
 
+  auto supervisor_status = dds.subscribe<msg::SupervisorStatus>(
+      topics::kSupervisorStatus, TopicKind::kState,
+      [&reports](const msg::SupervisorStatus& m, std::int64_t) {
+        std::lock_guard<std::mutex> lock(reports.mu);
+        reports.supervisor = m;
+      });
+
   std::vector<std::unique_ptr<ChildProcess>> children;
   auto start = [&](const std::string& name, std::vector<std::string> argv) -> ChildProcess& {
-    children.push_back(std::make_unique<ChildProcess>(name, argv, req.work_dir + "/" + name + ".log"));
+    children.push_back(std::make_unique<ChildProcess>(name, argv, req.work_dir + "/" + name + ".log",
+                                                      req.process_group));
     say("started " + name + " (pid " + std::to_string(children.back()->pid()) + ")");
     return *children.back();
   };
@@ -350,6 +390,11 @@ RigRunResult run_rig(const RigRunRequest& req) {
     }
     const auto sup = reports.states.find(topics::kServiceSupervisor);
     if (sup != reports.states.end()) result.supervisor_detail = sup->second.detail().to_string();
+    result.fault_latched = reports.supervisor && (reports.supervisor->mode() == msg::MODE_FAULT ||
+                                                  reports.supervisor->mode() == msg::MODE_ESTOP);
+    if (result.fault_latched && result.supervisor_detail.empty()) {
+      result.supervisor_detail = reports.supervisor->fault_reason().to_string();
+    }
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

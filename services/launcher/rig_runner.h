@@ -8,6 +8,8 @@
 // service that reports FAILED, or a run that outlives its time limit is a
 // RigFailure naming the process and the reason.
 
+#include <sys/types.h>
+
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -20,6 +22,12 @@
 #include "run/tracking_metrics.h"
 
 namespace ehs::services {
+
+// ehs-rig's exit status when every process ran to its end but the
+// supervisor's run ended with a latched fault (FAULT or ESTOP): the result is
+// not a tracking run (docs/distributed-rig.md, exit codes). 0-5 are the
+// services' codes (service_shell.h).
+inline constexpr int kExitRunFaulted = 6;
 
 class RigFailure : public std::runtime_error {
  public:
@@ -40,6 +48,9 @@ struct RigRunRequest {
   // last (after every final report).
   std::string record_file;
   std::string record_label;   // legend name; empty = "<law> <scenario> (rig)"
+  // The process group every child joins (RunGuardian::process_group), or
+  // ChildProcess::kSameGroup.
+  pid_t process_group = -1;
 };
 
 struct RigRunResult {
@@ -52,10 +63,26 @@ struct RigRunResult {
   // service logged them, "<topic> @ <service>: ...".
   std::vector<std::string> stats_from_logs;
   std::string supervisor_detail;         // the supervisor's last lifecycle detail (fault reason)
+  // The supervisor's last status said FAULT or ESTOP: the run ended with a
+  // latched fault (its reason in supervisor_detail); ehs-rig run exits
+  // kExitRunFaulted.
+  bool fault_latched = false;
   double wall_time_s = 0;
 };
 
 RigRunResult run_rig(const RigRunRequest& request);
+
+// Bytes ehs-rig holds per plant sample when a run ends: both run records
+// read back and the joined samples are in memory at once.
+std::uint64_t rig_bytes_per_sample();
+// This machine's physical memory, bytes.
+std::uint64_t physical_memory_bytes();
+// Refuses a scenario whose samples would not fit in memory_bytes when the
+// run ends (config::ConfigError on `file`, field duration_s, naming the
+// number of samples and the longest duration that fits), before any
+// process starts: not a std::bad_alloc after the whole run.
+void check_run_fits_in_memory(const config::Scenario& scenario, const std::string& file,
+                              std::uint64_t memory_bytes);
 
 // The timing lines a service logged when it stopped ("<service>: <topic> @
 // <service>: ..."), without the "<service>: " prefix; none for a missing file.

@@ -14,9 +14,13 @@
 // ehs-recorder to each run (docs/recording.md); --record-dir also draws the
 // figures, as `ehs-sim table1 --record-dir` does.
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <csignal>
+#include <optional>
 #include <filesystem>
 #include <cstdio>
 #include <cstdlib>
@@ -28,10 +32,12 @@
 
 #include "config/config_loader.h"
 #include "controller/control_law_factory.h"
+#include "services/app/cli_checks.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_shell.h"
 #include "services/launcher/rig_runner.h"
+#include "services/launcher/run_guardian.h"
 #include "recording/report/table1_figures.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
@@ -44,6 +50,9 @@ namespace svc = ehs::services;
 
 // Concurrent rigs of `table1` use consecutive domains from the base.
 constexpr unsigned kMaxDomainId = 232;
+// How long the run guardian lets the services stop cleanly (SIGTERM) after
+// ehs-rig died before it kills them: the launcher's own stop grace.
+constexpr std::chrono::milliseconds kGuardianGrace{5000};
 
 std::string make_work_dir(const std::string& keep) {
   if (!keep.empty()) return keep;
@@ -110,11 +119,18 @@ int main(int argc, char** argv) {
     sub->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
         ->capture_default_str();
     sub->add_option("--rig", rig_file, "Rig config file")->capture_default_str();
-    sub->add_option("--domain", domain, "DDS domain id (overrides the rig config)");
+    sub->add_option("--domain", domain, "DDS domain id (overrides the rig config)")
+        ->check(svc::domain_id_check());
     sub->add_option("--qos", qos, "Fast DDS XML profile file (overrides the rig config)");
-    sub->add_option("--timeout", timeout_s, "Give up on a run after this many seconds");
+    sub->add_option("--timeout", timeout_s,
+                    "Give up on a run after this many seconds (0: start-up timeout + 2 x duration "
+                    "+ a margin)")
+        ->check(svc::finite_range(0.0, svc::kMaxWallTimeS));
   }
   CLI11_PARSE(app, argc, argv);
+  // A closed output (`ehs-rig run ... | head -3`) must not kill the launcher
+  // in the middle of a run: writes fail instead, the run ends cleanly.
+  std::signal(SIGPIPE, SIG_IGN);
 
   // Configure: everything is validated before any process starts.
   ehs::config::RigConfig rig;
@@ -139,6 +155,24 @@ int main(int argc, char** argv) {
     return svc::kExitConfig;
   }
 
+  // Before any thread: the children and temporary folders die with ehs-rig.
+  std::optional<svc::RunGuardian> guardian;
+  try {
+    guardian.emplace(kGuardianGrace);
+  } catch (const std::exception& e) {
+    std::cerr << "ehs-rig: " << e.what() << "\n";
+    return svc::kExitFailure;
+  }
+  auto temporary_dir = [&guardian](const std::string& keep_dir) {
+    const std::string dir = make_work_dir(keep_dir);
+    if (keep_dir.empty()) guardian->watch_dir(dir);
+    return dir;
+  };
+  auto drop_dir = [&guardian](const std::string& dir) {
+    remove_work_dir(dir);
+    guardian->release_dir(dir);
+  };
+
   try {
     if (run->parsed()) {
       svc::RigRunRequest req;
@@ -147,6 +181,7 @@ int main(int argc, char** argv) {
         ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &req.scenario);
         if (noise) req.scenario.mutable_sensor()->set_noise_enabled(true);
         svc::check_rig_against_scenario(rig, req.scenario, rig_file);
+        svc::check_run_fits_in_memory(req.scenario, scenario_file, svc::physical_memory_bytes());
       } catch (const ehs::config::ConfigError& e) {
         std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
         return svc::kExitConfig;
@@ -155,7 +190,8 @@ int main(int argc, char** argv) {
       req.rig = rig;
       req.qos_file = qos_file;
       req.bin_dir = svc::own_directory();
-      req.work_dir = make_work_dir(keep);
+      req.work_dir = temporary_dir(keep);
+      req.process_group = guardian->process_group();
       req.timeout_s = timeout_s;
       req.record_file = record_file;
       svc::RigRunResult r;
@@ -164,6 +200,7 @@ int main(int argc, char** argv) {
       } catch (const svc::RigFailure& e) {
         std::cerr << "ehs-rig: run failed: " << e.what() << "\n  (files kept in " << req.work_dir
                   << ")\n";
+        guardian->release_dir(req.work_dir);
         return svc::kExitFailure;
       }
       if (!out_file.empty()) {
@@ -186,7 +223,12 @@ int main(int argc, char** argv) {
       if (!r.supervisor_detail.empty()) {
         std::printf("  supervisor: %s\n", r.supervisor_detail.c_str());
       }
-      if (keep.empty()) remove_work_dir(req.work_dir);
+      if (keep.empty()) drop_dir(req.work_dir);
+      if (r.fault_latched) {
+        std::cerr << "ehs-rig: the run ended with a latched fault: " << r.supervisor_detail
+                  << "\n";
+        return svc::kExitRunFaulted;
+      }
       return svc::kExitOk;
     }
     if (table1->parsed()) {
@@ -194,12 +236,16 @@ int main(int argc, char** argv) {
       if (case_duration_s > 0) {
         for (auto& c : cases) c.scenario.set_duration_s(case_duration_s);
       }
+      for (const auto& c : cases) {
+        svc::check_run_fits_in_memory(c.scenario, "--duration", svc::physical_memory_bytes());
+      }
       std::vector<std::string> files;
       if (!record_dir.empty()) {
         std::filesystem::create_directories(record_dir);
         files = ehs::recording::report::table1_recording_files(cases, record_dir);
       }
       std::atomic<unsigned> next_domain{0};
+      std::atomic<unsigned> faulted{0};
       const unsigned base = rig.domain_id();
       const auto entries = ehs::sim::run_table1(
           cases,
@@ -211,14 +257,20 @@ int main(int argc, char** argv) {
             req.rig.set_domain_id((base + next_domain++ % parallel) % (kMaxDomainId + 1));
             req.qos_file = qos_file;
             req.bin_dir = svc::own_directory();
-            req.work_dir = make_work_dir("");
+            req.work_dir = temporary_dir("");
+            req.process_group = guardian->process_group();
             req.timeout_s = timeout_s;
             req.verbose = false;
             if (!files.empty()) {
               req.record_file = files[static_cast<std::size_t>(&c - cases.data())];
             }
             const svc::RigRunResult r = svc::run_rig(req);
-            remove_work_dir(req.work_dir);
+            drop_dir(req.work_dir);
+            if (r.fault_latched) {
+              ++faulted;
+              std::cerr << "ehs-rig: " << c.scenario.name() << " " << c.law
+                        << " ended with a latched fault: " << r.supervisor_detail << "\n";
+            }
             return r.metrics;
           },
           parallel);
@@ -228,7 +280,7 @@ int main(int argc, char** argv) {
       } else {
         ehs::sim::print_table1(std::cout, entries);
       }
-      return svc::kExitOk;
+      return faulted > 0 ? svc::kExitRunFaulted : svc::kExitOk;
     }
   } catch (const ehs::config::ConfigError& e) {
     std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";

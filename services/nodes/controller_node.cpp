@@ -87,7 +87,6 @@ void ControllerNode::set_trace_sink(std::function<void(const ControllerTraceRow&
 void ControllerNode::keep_trace(bool on) {
   std::lock_guard<std::mutex> lock(mu_);
   keep_trace_ = on;
-  if (on) trace_.reserve(static_cast<std::size_t>(settings_.steps));
 }
 
 std::vector<ControllerTraceRow> ControllerNode::take_trace() {

@@ -12,7 +12,8 @@ PlantNode::PlantNode(const config::Scenario& scenario, const LoopSettings& setti
       plant_(scenario.plant(), scenario.load()),
       sensors_(scenario.sensor()),
       monitor_(topics::kValveCommand, settings.thresholds, settings.watchdog_ns) {
-  trace_.reserve(static_cast<std::size_t>(settings_.steps));
+  // No reserve for the whole run: ehs-plant streams its rows (a long
+  // duration_s must not ask for its whole trace's memory up front).
 }
 
 void PlantNode::publish_current(std::int64_t now_ns) {
@@ -44,7 +45,7 @@ void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool pu
   row.load_force_n = plant_.load_force_n();
   row.true_xb3 = plant_.true_xb3();
   row.sensor = current_;
-  row.u_applied_ma = u_ma;
+  row.u_applied_ma = plant_.applied_current_ma(u_ma);  // what the valve carries
   row.source = source;
   row.fresh = fresh;
   row.published = published;

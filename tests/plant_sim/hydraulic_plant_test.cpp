@@ -97,6 +97,34 @@ TEST(HydraulicPlant, PressuresNeverLeaveSupplyAndReturnUnderRandomBangBang) {
   }
 }
 
+// Defence in depth (issue 11): whatever current a command carries, the valve
+// opens no further than its rated current, and a non-finite one is a null.
+TEST(HydraulicPlant, CurrentBeyondTheRatedValveCurrentActsAsTheRatedCurrent) {
+  const config::LoadProfile load;
+  for (const bool lag : {true, false}) {
+    HydraulicPlant huge(plant_config(lag), load);
+    HydraulicPlant rated(plant_config(lag), load);
+    const double limit = huge.parameters().rated_current_ma;
+    ASSERT_EQ(limit, config::PlantParams().valve_rated_current_ma());
+    for (const double u : {8.0 * limit, 1e300, -1e9}) {
+      huge.reset();
+      rated.reset();
+      run(&huge, u, 0.05);
+      run(&rated, std::copysign(limit, u), 0.05);
+      EXPECT_EQ(huge.state().x1, rated.state().x1) << "u = " << u << ", lag " << lag;
+      EXPECT_EQ(huge.state().x2, rated.state().x2) << "u = " << u << ", lag " << lag;
+    }
+    EXPECT_EQ(huge.applied_current_ma(3.0), 3.0);
+    EXPECT_EQ(huge.applied_current_ma(-25.0), -limit);
+    EXPECT_EQ(huge.applied_current_ma(std::nan("")), 0.0);
+    EXPECT_EQ(huge.applied_current_ma(-HUGE_VAL), 0.0);
+  }
+  config::PlantParams small = plant_config();
+  small.set_valve_rated_current_ma(2.0);
+  const HydraulicPlant two_ma(small, load);
+  EXPECT_EQ(two_ma.applied_current_ma(8.0), 2.0);
+}
+
 TEST(HydraulicPlant, EndStopsHoldThePistonInsideTheStroke) {
   HydraulicPlant plant(plant_config(), {});
   const double x_max = plant.parameters().x_max;

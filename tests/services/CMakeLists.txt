@@ -114,3 +114,21 @@ gtest_discover_tests(services_supervisor_realtime_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration RUN_SERIAL TRUE)
 target_compile_definitions(services_supervisor_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_supervisor_realtime_test ehs-rig ehs-sim)
+
+# Issue 11: no orphans, no stale shared memory (multi-process, domains 225-227).
+ehs_add_test(services_orphan_integration_test
+  SOURCES orphan_integration_test.cpp
+  LIBS ehs_rig_launcher
+  LABELS integration)
+target_compile_definitions(services_orphan_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_orphan_integration_test ehs-rig ehs-sim)
+# Issue 11, finding 5: input defects and the latched-fault exit code (domain 228).
+if(TARGET ehsctl)
+  ehs_add_test(services_input_defects_test
+    SOURCES input_defects_integration_test.cpp
+    LIBS ehs_rig_launcher
+    LABELS integration)
+  target_compile_definitions(services_input_defects_test PRIVATE ${EHS_RIG_TEST_DEFS}
+    EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+  add_dependencies(services_input_defects_test ehs-rig ehs-sim ehsctl ehs-filter)
+endif()

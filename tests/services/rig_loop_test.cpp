@@ -374,3 +374,32 @@ TEST(RigLoop, NonFiniteRequestIsRejectedCountedAndTreatedAsMissing) {
 
 }  // namespace
 }  // namespace ehs::services
+
+namespace ehs::services {
+namespace {
+
+// Issue 11, defence in depth: a command far beyond the valve's rated current
+// (from a broken or foreign writer) is applied as the rated current; the
+// trace records what the valve carried.
+TEST(RigLoop, PlantClampsAnyCommandToTheRatedValveCurrent) {
+  const config::Scenario s = scenario_for("condition1_nominal.pbtxt", false, 0.01);
+  const LoopSettings settings = make_loop_settings(s, lockstep());
+  InMemoryBus bus;
+  PlantNode plant(s, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample));
+  plant.start(0);
+  const double rated = s.plant().valve_rated_current_ma();
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    msg::ValveCommand c;
+    c.stamp().seq(k);
+    c.u_ma(k == 1 ? -1e6 : 50.0);
+    plant.on_command(c, 0);
+  }
+  const auto trace = plant.take_trace();
+  ASSERT_EQ(trace.size(), 3u);
+  EXPECT_EQ(trace[0].u_applied_ma, rated);
+  EXPECT_EQ(trace[1].u_applied_ma, -rated);
+  EXPECT_EQ(trace[2].u_applied_ma, rated);
+}
+
+}  // namespace
+}  // namespace ehs::services
