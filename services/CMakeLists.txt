@@ -71,7 +71,7 @@ endforeach()
 
 # --- The launcher: ehs-rig run / table1.
 add_library(ehs_rig_launcher STATIC launcher/child_process.cpp launcher/rig_runner.cpp
-  launcher/run_guardian.cpp)
+  launcher/run_guardian.cpp launcher/stale_shm.cpp)
 target_link_libraries(ehs_rig_launcher PUBLIC ehs_rig_dds ehs_sim_core PRIVATE ehs_warnings)
 add_executable(ehs-rig main/ehs_rig_main.cpp)
 target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)

@@ -38,6 +38,7 @@
 #include "services/app/service_shell.h"
 #include "services/launcher/rig_runner.h"
 #include "services/launcher/run_guardian.h"
+#include "services/launcher/stale_shm.h"
 #include "recording/report/table1_figures.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
@@ -162,6 +163,13 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "ehs-rig: " << e.what() << "\n";
     return svc::kExitFailure;
+  }
+  // Shared-memory files of Fast DDS processes that died without closing them
+  // (kill -9, a crash): removed before this rig's processes start.
+  const svc::StaleShmReport stale = svc::clean_stale_fastdds_shm();
+  if (!stale.removed.empty()) {
+    std::cerr << "ehs-rig: removed " << stale.removed.size()
+              << " stale Fast DDS shared-memory files of dead processes\n";
   }
   auto temporary_dir = [&guardian](const std::string& keep_dir) {
     const std::string dir = make_work_dir(keep_dir);
