@@ -57,6 +57,7 @@ target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_contro
 # --- DDS: participant and typed endpoints, the shared service shell, run records.
 add_library(ehs_rig_dds STATIC
   pubsub/dds_participant.cpp
+  pubsub/qos_mismatch.cpp
   app/service_shell.cpp
   app/service_loop.cpp
   app/trace_files.cpp)

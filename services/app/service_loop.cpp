@@ -15,7 +15,10 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
   LoopEnd end = LoopEnd::kStopped;
   run_until_stopped(period, o.duration_s, [&](std::int64_t now) {
     dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
-    if (!hooks.received_any() && now - t_activate > c.settings.startup_ns) {
+    if (now - t_activate > c.settings.startup_ns &&
+        (!hooks.received_any() || !dds.qos_mismatches().unmatched_readers().empty())) {
+      // No first sample, or an input whose writers all offer incompatible
+      // QoS (it would never deliver one, whatever the other inputs do).
       end = LoopEnd::kStartupTimeout;
       return false;
     }
@@ -38,8 +41,10 @@ int finish_service(const char* service, ServiceReporter& report, LoopEnd end,
                    const msg::TimingStats& final_stats, const CutOffWatch& cut_off,
                    const std::string& detail) {
   if (end == LoopEnd::kStartupTimeout) {
-    const std::string what = "no " + inputs + " within " +
-                             seconds_text(c.rig.timing().startup_timeout_s());
+    std::string what = "no " + inputs + " within " +
+                       seconds_text(c.rig.timing().startup_timeout_s());
+    const std::string qos = report.qos_mismatches();
+    if (!qos.empty()) what += "; incompatible QoS: " + qos;
     log_line(service, what);
     report.state(msg::LIFECYCLE_FAILED, what);
     return kExitStartupTimeout;

@@ -144,7 +144,8 @@ void raise_loop_thread_priority(const config::RigConfig& rig, const char* servic
 void set_health_file(const std::string& path) { g_health_file = path; }
 
 ServiceReporter::ServiceReporter(DdsParticipant& dds, std::string service)
-    : service_(std::move(service)),
+    : dds_(dds),
+      service_(std::move(service)),
       state_(dds.publisher<msg::ServiceState>(topics::kServiceState, TopicKind::kState)),
       stats_(dds.publisher<msg::TimingStats>(topics::kTimingStats, TopicKind::kState)) {
   clear_health();  // a file left by an earlier run of this container says nothing

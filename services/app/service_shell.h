@@ -98,6 +98,8 @@ class ServiceReporter {
   void state(msg::LifecycleState s, const std::string& detail);
   void stats(const msg::TimingStats& s);
   const std::string& service() const { return service_; }
+  // The participant's incompatible-QoS events (empty: none).
+  std::string qos_mismatches() const { return dds_.qos_mismatches().summary(); }
 
  private:
   struct InputHealth {
@@ -108,6 +110,7 @@ class ServiceReporter {
   };
   void judge_health(const msg::TimingStats& s);
 
+  DdsParticipant& dds_;
   std::string service_;
   std::unique_ptr<Publisher<msg::ServiceState>> state_;
   std::unique_ptr<Publisher<msg::TimingStats>> stats_;

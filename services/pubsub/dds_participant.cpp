@@ -1,5 +1,6 @@
 #include "services/pubsub/dds_participant.h"
 
+#include <cstdio>
 #include <mutex>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -35,9 +36,16 @@ dds::DomainParticipantFactory* factory_with_profiles(const std::string& qos_file
 
 }  // namespace
 
+void log_incompatible_qos(const std::string& participant, const std::string& topic,
+                          const char* side, std::uint32_t policy_id) {
+  std::fprintf(stderr, "%s: incompatible QoS on %s: this %s and a remote one disagree on %s; not matched\n",
+               participant.c_str(), topic.c_str(), side, qos_policy_name(policy_id).c_str());
+  std::fflush(stderr);
+}
+
 DdsParticipant::DdsParticipant(const config::RigConfig& rig, const std::string& qos_file,
                                const std::string& name)
-    : rig_(rig) {
+    : rig_(rig), name_(name) {
   dds::DomainParticipantFactory* f = factory_with_profiles(qos_file);
   dds::DomainParticipantQos pqos;
   if (f->get_participant_qos_from_profile(kParticipantProfile, pqos) != ReturnCode_t::RETCODE_OK) {

@@ -29,6 +29,7 @@
 
 #include "idl/ehs_rig.pb.h"
 #include "services/pubsub/publisher.h"
+#include "services/pubsub/qos_mismatch.h"
 #include "services/pubsub/qos_profiles.h"
 #include "services/pubsub/topic_types.h"
 #include "services/timing/wall_clock.h"
@@ -40,6 +41,11 @@ class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// One line on stderr: "<participant>: incompatible QoS on <topic>: this
+// <reader|writer> and a remote one disagree on <POLICY>; not matched".
+void log_incompatible_qos(const std::string& participant, const std::string& topic,
+                          const char* side, std::uint32_t policy_id);
 
 // Keeps a subscription alive; destroying it deletes the reader.
 class Subscription {
@@ -68,6 +74,10 @@ class DdsParticipant {
   std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
                                           SampleHandler<T> handler, ReaderEvents events = {});
 
+  // What Fast DDS refused to match for incompatible QoS (each event is also
+  // logged on stderr by topic and policy name).
+  const QosMismatches& qos_mismatches() const { return mismatches_; }
+
  private:
   template <class T>
   class Writer;
@@ -80,6 +90,8 @@ class DdsParticipant {
   eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind) const;
 
   config::RigConfig rig_;
+  std::string name_;
+  QosMismatches mismatches_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
@@ -94,8 +106,10 @@ class DdsParticipant::Writer final : public Publisher<T>,
                                      public eprosima::fastdds::dds::DataWriterListener {
  public:
   Writer(eprosima::fastdds::dds::Publisher* pub, eprosima::fastdds::dds::Topic* topic,
-         const eprosima::fastdds::dds::DataWriterQos& qos)
-      : pub_(pub) {
+         const eprosima::fastdds::dds::DataWriterQos& qos, QosMismatches* mismatches,
+         std::string participant)
+      : pub_(pub), topic_(topic->get_name()), mismatches_(mismatches),
+        participant_(std::move(participant)) {
     writer_ = pub_->create_datawriter(topic, qos, this);
     if (writer_ == nullptr) {
       throw DdsError("cannot create the writer of " + topic->get_name());
@@ -116,9 +130,19 @@ class DdsParticipant::Writer final : public Publisher<T>,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
   }
+  void on_offered_incompatible_qos(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::OfferedIncompatibleQosStatus& s) override {
+    mismatches_->incompatible(QosMismatches::Side::kWriter, topic_, s.last_policy_id,
+                              static_cast<std::uint64_t>(s.total_count));
+    log_incompatible_qos(participant_, topic_, "writer", s.last_policy_id);
+  }
 
  private:
   eprosima::fastdds::dds::Publisher* pub_;
+  std::string topic_;
+  QosMismatches* mismatches_;
+  std::string participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
 };
@@ -129,8 +153,9 @@ class DdsParticipant::Reader final : public Subscription,
  public:
   Reader(eprosima::fastdds::dds::Subscriber* sub, eprosima::fastdds::dds::Topic* topic,
          const eprosima::fastdds::dds::DataReaderQos& qos, SampleHandler<T> handler,
-         ReaderEvents events)
-      : sub_(sub), handler_(std::move(handler)), events_(std::move(events)) {
+         ReaderEvents events, QosMismatches* mismatches, std::string participant)
+      : sub_(sub), handler_(std::move(handler)), events_(std::move(events)),
+        topic_(topic->get_name()), mismatches_(mismatches), participant_(std::move(participant)) {
     reader_ = sub_->create_datareader(topic, qos, this);
     if (reader_ == nullptr) {
       throw DdsError("cannot create the reader of " + topic->get_name());
@@ -169,7 +194,15 @@ class DdsParticipant::Reader final : public Subscription,
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
+    mismatches_->reader_matched(topic_, s.current_count);
     if (events_.on_matched) events_.on_matched(s.current_count, wall_clock_ns());
+  }
+  void on_requested_incompatible_qos(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& s) override {
+    mismatches_->incompatible(QosMismatches::Side::kReader, topic_, s.last_policy_id,
+                              static_cast<std::uint64_t>(s.total_count));
+    log_incompatible_qos(participant_, topic_, "reader", s.last_policy_id);
   }
 
  private:
@@ -177,6 +210,9 @@ class DdsParticipant::Reader final : public Subscription,
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   SampleHandler<T> handler_;
   ReaderEvents events_;
+  std::string topic_;
+  QosMismatches* mismatches_;
+  std::string participant_;
   std::atomic<int> matched_{0};
 };
 
@@ -184,7 +220,7 @@ template <class T>
 std::unique_ptr<Publisher<T>> DdsParticipant::publisher(const std::string& name, TopicKind kind) {
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-  return std::make_unique<Writer<T>>(publisher_, t, writer_qos(kind));
+  return std::make_unique<Writer<T>>(publisher_, t, writer_qos(kind), &mismatches_, name_);
 }
 
 template <class T>
@@ -194,7 +230,7 @@ std::unique_ptr<Subscription> DdsParticipant::subscribe(const std::string& name,
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
   return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind), std::move(handler),
-                                     std::move(events));
+                                     std::move(events), &mismatches_, name_);
 }
 
 }  // namespace ehs::services

@@ -132,3 +132,10 @@ if(TARGET ehsctl)
     EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
   add_dependencies(services_input_defects_test ehs-rig ehs-sim ehsctl ehs-filter)
 endif()
+# Issue 11: an incompatible QoS on a loop input, named (domain 230).
+ehs_add_test(services_qos_mismatch_test
+  SOURCES qos_mismatch_integration_test.cpp
+  LIBS ehs_rig_launcher
+  LABELS integration)
+target_compile_definitions(services_qos_mismatch_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_qos_mismatch_test ehs-rig ehs-sim)
