@@ -88,7 +88,13 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   consecutive_misses_ = out.consecutive_misses;
   bool changed = out.mode != before;
   if (out.new_fault) {
-    fault_history_.push_back(time_text(out.new_fault->t) + ": " + with_verdict(*out.new_fault));
+    std::string line = time_text(out.new_fault->t) + ": " + with_verdict(*out.new_fault);
+    // A fault an operator's command latched names who sent it (issue 11).
+    if (out.new_fault->cause == FaultCause::kEmergencyStop && in_flight &&
+        !in_flight->client.empty()) {
+      line += " (command from " + in_flight->client + ")";
+    }
+    fault_history_.push_back(line);
     if (fault_history_.size() > kFaultHistoryLength) fault_history_.pop_front();
     changed = true;
   }

@@ -290,6 +290,20 @@ TEST(RigSupervisor, QueuedCommandIsHandledByAnIdleStepWhenNoSampleComes) {
   EXPECT_EQ(s.out.commands.size(), 1u);  // the same sample again: no new answer
 }
 
+// Issue 11: the fault history of an estop names its sender (the command's
+// client), so a foreign estop is traceable.
+TEST(RigSupervisor, EstopInTheFaultHistoryNamesItsSender) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.rig.on_command(RigCommand{9, static_cast<std::uint32_t>(CommandKind::kEstop), "",
+                              "ehsctl@4242", false},
+                   s.now);
+  s.answered(1, 1.0);
+  EXPECT_EQ(s.rig.mode(), Mode::kEstop);
+  EXPECT_NE(s.rig.status().fault_history.find("(command from ehsctl@4242)"), std::string::npos)
+      << s.rig.status().fault_history;
+}
+
 TEST(RigSupervisor, UnknownCommandKindIsRejectedByName) {
   RigScript s(RigStart::kOperated);
   s.rig.on_command(RigCommand{7, 42, "", "ehsctl", false}, s.now);
