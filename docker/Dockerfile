@@ -33,7 +33,7 @@ ENV DEBIAN_FRONTEND=noninteractive
 # spdlog is built against the shared libfmt9; protobuf is protobuf 3.21.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
-      libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 libfmt9 libtinyxml2-9 \
+      libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 libfmt9 libtinyxml2-9 libzstd1 \
  && rm -rf /var/lib/apt/lists/*
 
 # The discovery server of fastdds-tools is one binary on libfastrtps; copying it

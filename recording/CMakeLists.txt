@@ -1,24 +1,23 @@
-# Recording format (docs/recording.md): framed, checksummed Protobuf records.
-# Middleware-free: ehs-sim and the DDS recorder both link it.
-find_package(ZLIB REQUIRED)
+# Recordings (docs/recording.md): MCAP files whose messages are the rig's DDS
+# samples as CDR, described by ros2msg schemas generated from
+# idl/ehs_topics.idl. No DDS library: the generated types and fastcdr only, so
+# ehs-sim and ehs-report link it as well as ehs-recorder.
+add_subdirectory(mcap)
 
 add_library(ehs_recording STATIC
-  flush_policy.cpp
-  record_convert.cpp
-  record_format.cpp
-  record_kind.cpp
-  record_reader.cpp
-  record_writer.cpp
-  recording.cpp
-  recording_error.cpp
+  ros2msg_decoder.cpp
+  run_info.cpp
+  run_recording.cpp
+  run_writer.cpp
 )
 target_include_directories(ehs_recording PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_recording PUBLIC ehs_proto PRIVATE ZLIB::ZLIB ehs_warnings)
+target_link_libraries(ehs_recording PUBLIC ehs_mcap ehs_topic_types ehs_proto
+  PRIVATE ehs_topic_schemas ehs_common ehs_warnings)
 
-# ehs-sim runs recorded in the same format, from the loop samples of run/
-# (never the simulator itself), still no DDS.
+# ehs-sim runs recorded as the rig records them, from the loop samples of
+# run/ (never the simulator itself), still no DDS.
 add_library(ehs_sim_recording STATIC sim_recorder.cpp)
 target_link_libraries(ehs_sim_recording PUBLIC ehs_recording ehs_run ehs_controller
-  PRIVATE ehs_warnings)
+  ehs_topic_conversions PRIVATE ehs_warnings)
 
 add_subdirectory(report)

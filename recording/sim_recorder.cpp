@@ -1,19 +1,24 @@
 #include "recording/sim_recorder.h"
 
+#include <google/protobuf/text_format.h>
+
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
 #include "controller/control_law_factory.h"
 #include "controller/model_coefficients.h"
 #include "controller/parameter_projection.h"
-#include "recording/record_convert.h"
+#include "services/topics/conversions.h"
 
 namespace ehs::recording {
 namespace {
 
-void add(const control::Vec3& v, google::protobuf::RepeatedField<double>* out) {
-  for (const double a : v) out->Add(a);
+constexpr double kNsPerS = 1e9;
+
+void add(const control::Vec3& v, std::vector<double>* out) {
+  for (const double a : v) out->push_back(a);
 }
 
 }  // namespace
@@ -23,36 +28,45 @@ ParameterSet parameter_set(const config::Scenario& scenario, std::string_view la
   ParameterSet p;
   const auto nominal = control::ModelCoefficients::from(scenario.controller().nominal_model());
   const auto truth = control::ModelCoefficients::from(scenario.plant());
-  for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) add(*v, p.mutable_nominal());
-  for (const auto* v : {&truth.ag, &truth.ah1, &truth.ah2}) add(*v, p.mutable_truth());
+  for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) add(*v, &p.nominal);
+  for (const auto* v : {&truth.ag, &truth.ah1, &truth.ah2}) add(*v, &p.truth);
   if (entry.robust_gains != nullptr) {
     const config::RobustGains* gains = entry.robust_gains(scenario.controller());
     // The same boxes AdaptiveRobustController projects onto.
     const double f = gains->parameter_bound_fraction();
     for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) {
       const auto box = control::ParameterBox::around(*v, f);
-      add(box.lower, p.mutable_min());
-      add(box.upper, p.mutable_max());
+      add(box.lower, &p.min);
+      add(box.upper, &p.max);
     }
   }
   return p;
 }
 
-Header sim_header(const config::Scenario& scenario, std::string_view law, const SimRunInfo& info) {
-  Header h;
-  h.set_software_version(info.software_version);
-  h.set_start_time_unix_ns(info.start_time_unix_ns);
-  h.set_source(EHS_SIM);
-  h.set_clock(IN_PROCESS);
-  *h.mutable_scenario() = scenario;
-  h.set_controller(std::string(law));
-  h.set_gains_preset(info.gains_preset);
-  h.set_label(info.label.empty() ? std::string(law) + " " + scenario.name() : info.label);
-  *h.mutable_parameters() = parameter_set(scenario, law);
-  return h;
+RunInfo sim_run_info(const config::Scenario& scenario, std::string_view law,
+                     const SimRunInfo& info) {
+  control::parse_law(law);  // throws std::invalid_argument for an unknown law
+  RunInfo r;
+  r.software_version = info.software_version;
+  r.start_time_unix_ns = info.start_time_unix_ns;
+  r.source = kSourceSim;
+  r.clock = kClockInProcess;
+  r.controller = std::string(law);
+  r.gains_preset = info.gains_preset;
+  r.scenario = scenario.name();
+  r.label = info.label.empty() ? std::string(law) + " " + scenario.name() : info.label;
+  return r;
 }
 
-SimRecorder::SimRecorder(RecordWriter& writer, const config::Scenario& scenario, std::string law)
+std::vector<ConfigFile> scenario_files(const config::Scenario& scenario) {
+  std::string all;
+  std::string gains;
+  google::protobuf::TextFormat::PrintToString(scenario, &all);
+  google::protobuf::TextFormat::PrintToString(scenario.controller(), &gains);
+  return {{kScenarioAttachment, all}, {kGainsAttachment, gains}};
+}
+
+SimRecorder::SimRecorder(RunWriter& writer, const config::Scenario& scenario, std::string law)
     : writer_(writer),
       law_(std::move(law)),
       load_mass_kg_(scenario.plant().load_mass_kg()) {
@@ -60,35 +74,18 @@ SimRecorder::SimRecorder(RecordWriter& writer, const config::Scenario& scenario,
 }
 
 void SimRecorder::record(const run::LoopSample& s) {
-  // ehs-sim publishes nothing: origin and publish times are 0.
-  writer_.write(make_record(to_record(s.sensor, 0, 0)));
-  writer_.write(make_record(to_record(s.filtered, 0, 0)));
-  writer_.write(make_record(to_record(s.k, s.t, 0, 0, law_, s.reference, s.control)));
-
-  ValveCommand c;
-  c.set_seq(s.k);
-  c.set_t(s.t);
-  c.set_origin_time_ns(0);
-  c.set_publish_time_ns(0);
-  c.set_u_ma(s.u_applied_ma);
-  c.set_requested_u_ma(s.control.u_ma);
-  c.set_limited(s.u_applied_ma != s.control.u_ma);
-  c.set_safe_state(false);
-  c.set_mode(MODE_RUNNING);  // the in-process loop has no supervisor modes
-  writer_.write(make_record(c));
-
-  GroundTruth g;
-  g.set_seq(s.k);
-  g.set_t(s.t);
-  g.set_load_force_n(s.load_force_n);
-  g.set_disturbance_m_per_s2(-s.load_force_n / load_mass_kg_);  // d = -fL/m (model doc eq. 4)
-  g.set_xb3_m_per_s2(s.true_xb3);
-  g.set_x1(s.truth.x1);
-  g.set_x2(s.truth.x2);
-  g.set_p1(s.truth.p1);
-  g.set_p2(s.truth.p2);
-  g.set_valve_opening_ma(s.truth.spool_ma);
-  writer_.write(make_record(g));
+  // The sample time is the log time; nothing is published (times 0).
+  const auto log_ns = static_cast<std::uint64_t>(std::llround(s.t * kNsPerS));
+  const msg::SensorSample sensor = services::to_msg(s.sensor, 0);
+  const msg::SampleStamp& stamp = sensor.stamp();
+  writer_.write(sensor, log_ns);
+  writer_.write(services::to_msg(s.filtered, stamp), log_ns);
+  writer_.write(services::to_msg(s.control, s.reference, *services::law_id(law_), stamp), log_ns);
+  writer_.write(services::make_command(s.u_applied_ma, s.control.u_ma, msg::COMMAND_FROM_REQUEST,
+                                       stamp),
+                log_ns);
+  writer_.write(services::truth_msg(s.truth, s.load_force_n, load_mass_kg_, s.true_xb3, stamp),
+                log_ns);
 }
 
 run::SampleCallback SimRecorder::callback() {

@@ -9,6 +9,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   # core libraries
   libeigen3-dev libprotobuf-dev protobuf-compiler libspdlog-dev libfmt-dev zlib1g-dev
+  libzstd-dev
   libcli11-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -3,36 +3,18 @@
 # in-memory twin, the loop logic of each process, the executables and the
 # launcher. Only this folder (and dashboard_cli/) links Fast DDS.
 
-find_program(FASTDDSGEN fastddsgen REQUIRED)
-
-# --- Topic types: generated at build time into the build tree, never committed.
-set(EHS_IDL ${CMAKE_SOURCE_DIR}/idl/ehs_topics.idl)
-set(EHS_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
+# The topic types (ehs_topic_types, fastcdr only) are generated in idl/,
+# beside the PubSubTypes compiled here.
+set(EHS_IDL_OUT ${CMAKE_BINARY_DIR}/idl/topics)
 set(EHS_IDL_DIR ${EHS_IDL_OUT}/idl)
-set(EHS_IDL_TYPES ${EHS_IDL_DIR}/ehs_topics.h ${EHS_IDL_DIR}/ehs_topics.cxx)
 set(EHS_IDL_PUBSUB ${EHS_IDL_DIR}/ehs_topicsPubSubTypes.h ${EHS_IDL_DIR}/ehs_topicsPubSubTypes.cxx)
-add_custom_command(
-  OUTPUT ${EHS_IDL_TYPES} ${EHS_IDL_PUBSUB}
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${EHS_IDL_DIR}
-  COMMAND ${FASTDDSGEN} -replace -d ${EHS_IDL_DIR} ${EHS_IDL}
-  DEPENDS ${EHS_IDL}
-  COMMENT "fastddsgen ehs_topics.idl"
-  VERBATIM)
-
-# The types alone need fastcdr only: conversions and the loop logic are tested
-# without DDS. Generated code gets no project warning flags.
-add_library(ehs_topic_types STATIC ${EHS_IDL_TYPES})
-target_include_directories(ehs_topic_types SYSTEM PUBLIC ${EHS_IDL_OUT} ${EHS_IDL_DIR})
-target_link_libraries(ehs_topic_types PUBLIC fastcdr)
-target_include_directories(ehs_topic_types SYSTEM PUBLIC
-  $<TARGET_PROPERTY:fastrtps,INTERFACE_INCLUDE_DIRECTORIES>)  # header-only fixed_string
-
 add_library(ehs_topic_pubsub STATIC ${EHS_IDL_PUBSUB})
+target_include_directories(ehs_topic_pubsub SYSTEM PUBLIC ${EHS_IDL_OUT} ${EHS_IDL_DIR})
+add_dependencies(ehs_topic_pubsub ehs_topic_codegen)
 target_link_libraries(ehs_topic_pubsub PUBLIC ehs_topic_types fastrtps)
 
 # --- No DDS: conversions, timing classification, rig config, in-memory bus.
 add_library(ehs_rig_base STATIC
-  topics/conversions.cpp
   timing/timing_classifier.cpp
   timing/latency_histogram.cpp
   timing/arrival_watchdog.cpp
@@ -41,8 +23,8 @@ add_library(ehs_rig_base STATIC
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)
 target_include_directories(ehs_rig_base PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(ehs_rig_base PUBLIC ehs_topic_types ehs_config ehs_proto ehs_common ehs_controller
-  PRIVATE ehs_warnings)
+target_link_libraries(ehs_rig_base PUBLIC ehs_topic_conversions ehs_config ehs_proto ehs_common
+  ehs_controller PRIVATE ehs_warnings)
 
 # --- No DDS: the loop logic of each process over the pub/sub interface.
 add_library(ehs_rig_nodes STATIC
@@ -80,10 +62,9 @@ target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)
 add_dependencies(ehs-rig ehs-plant ehs-filter ehs-controller ehs-supervisor)
 install(TARGETS ehs-rig RUNTIME DESTINATION bin)
 
-# --- The recorder (docs/recording.md): conversion unit and loop logic without
+# --- The recorder (docs/recording.md): loop logic and run metadata without
 # DDS (ehs_rig_recorder), the executable with it.
 add_library(ehs_rig_recorder STATIC
-  recorder/topic_records.cpp
   recorder/recorder_node.cpp
   recorder/rig_header.cpp)
 target_link_libraries(ehs_rig_recorder PUBLIC ehs_rig_base ehs_recording ehs_sim_recording

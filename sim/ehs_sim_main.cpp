@@ -21,9 +21,8 @@
 #include "config/config_loader.h"
 #include "controller/control_law_factory.h"
 #include "plant_sim/open_loop.h"
-#include "recording/record_writer.h"
-#include "recording/recording.h"
 #include "recording/report/table1_figures.h"
+#include "recording/run_writer.h"
 #include "recording/sim_recorder.h"
 #include "sim/closed_loop.h"
 #include "sim/table1.h"
@@ -55,13 +54,15 @@ class RunRecording {
  public:
   RunRecording(const std::string& path, const ehs::config::Scenario& scenario,
                const std::string& law, const ehs::recording::SimRunInfo& info)
-      : writer_(path, ehs::recording::sim_header(scenario, law, info)),
+      : writer_(path, ehs::recording::sim_run_info(scenario, law, info),
+                ehs::recording::parameter_set(scenario, law),
+                ehs::recording::scenario_files(scenario)),
         recorder_(writer_, scenario, law) {}
   ehs::run::SampleCallback callback() { return recorder_.callback(); }
   void finish() { writer_.close(); }
 
  private:
-  ehs::recording::RecordWriter writer_;
+  ehs::recording::RunWriter writer_;
   ehs::recording::SimRecorder recorder_;
 };
 

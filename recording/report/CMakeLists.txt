@@ -12,6 +12,7 @@ add_library(ehs_report_core STATIC
 )
 target_include_directories(ehs_report_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_report_core PUBLIC ehs_recording ehs_run ehs_controller ehs_common
+  ehs_topic_conversions ehs_supervisor
   PRIVATE ehs_warnings)
 
 # Plots are drawn by Debian's python3-matplotlib from CSV exports; the script is

@@ -1,24 +1,17 @@
 #include "recording/report/csv_export.h"
 
-#include "common/number_text.h"
-
-#include <google/protobuf/descriptor.h>
-#include <google/protobuf/message.h>
-
-#include <algorithm>
-#include <array>
+#include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <ostream>
-#include <string>
+#include <stdexcept>
 #include <vector>
+
+#include "recording/ros2msg_decoder.h"
 
 namespace ehs::recording::report {
 namespace {
-using google::protobuf::Descriptor;
-using google::protobuf::FieldDescriptor;
-using google::protobuf::Message;
-using google::protobuf::Reflection;
-
 
 // Quotes a string cell when it holds a separator, a quote or a line break (RFC 4180).
 std::string quoted(const std::string& s) {
@@ -31,113 +24,107 @@ std::string quoted(const std::string& s) {
   return out + "\"";
 }
 
-std::string scalar(const Message& m, const FieldDescriptor* f, int index) {
-  const Reflection* r = m.GetReflection();
-  const bool rep = f->is_repeated();
-  switch (f->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE:
-      return exact_number(rep ? r->GetRepeatedDouble(m, f, index) : r->GetDouble(m, f));
-    case FieldDescriptor::CPPTYPE_FLOAT:
-      return exact_number(rep ? r->GetRepeatedFloat(m, f, index) : r->GetFloat(m, f));
-    case FieldDescriptor::CPPTYPE_INT64:
-      return std::to_string(rep ? r->GetRepeatedInt64(m, f, index) : r->GetInt64(m, f));
-    case FieldDescriptor::CPPTYPE_UINT64:
-      return std::to_string(rep ? r->GetRepeatedUInt64(m, f, index) : r->GetUInt64(m, f));
-    case FieldDescriptor::CPPTYPE_INT32:
-      return std::to_string(rep ? r->GetRepeatedInt32(m, f, index) : r->GetInt32(m, f));
-    case FieldDescriptor::CPPTYPE_UINT32:
-      return std::to_string(rep ? r->GetRepeatedUInt32(m, f, index) : r->GetUInt32(m, f));
-    case FieldDescriptor::CPPTYPE_BOOL:
-      return (rep ? r->GetRepeatedBool(m, f, index) : r->GetBool(m, f)) ? "1" : "0";
-    case FieldDescriptor::CPPTYPE_ENUM:
-      return (rep ? r->GetRepeatedEnum(m, f, index) : r->GetEnum(m, f))->name();
-    case FieldDescriptor::CPPTYPE_STRING:
-      return quoted(rep ? r->GetRepeatedString(m, f, index) : r->GetString(m, f));
-    case FieldDescriptor::CPPTYPE_MESSAGE: break;
-  }
-  return "";
-}
-
-// A column: a path of fields from the record kind's message, and for a
-// repeated scalar the element index.
-struct Column {
-  std::string name;
-  std::vector<const FieldDescriptor*> path;
-  int index = -1;
-};
-
-void columns_of(const Descriptor* d, const std::string& prefix,
-                std::vector<const FieldDescriptor*> path, const std::vector<int>& repeated_sizes,
-                std::size_t& repeated_slot, std::vector<Column>& out) {
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    auto p = path;
-    p.push_back(f);
-    const std::string name = prefix + f->name();
-    if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated()) {
-      columns_of(f->message_type(), name + ".", p, repeated_sizes, repeated_slot, out);
-    } else if (f->is_repeated()) {
-      // Repeated messages do not occur in data records; they export as a count.
-      const int n = repeated_sizes[repeated_slot++];
-      for (int k = 0; k < n; ++k) out.push_back({name + "_" + std::to_string(k), p, k});
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += b;
     } else {
-      out.push_back({name, p, -1});
+      out += c;
     }
+  }
+  return out + "\"";
+}
+
+std::string json_value(const FieldValue& v) {
+  if (const auto* d = std::get_if<double>(&v)) {
+    if (std::isnan(*d)) return "NaN";
+    if (std::isinf(*d)) return *d > 0 ? "Infinity" : "-Infinity";
+    // A double stays a double in JSON ("1.0", "-0.0"), so a reader can check its type.
+    std::string t = to_text(v);
+    if (t.find_first_of(".e") == std::string::npos) t += ".0";
+    return t;
+  }
+  if (const auto* s = std::get_if<std::string>(&v)) return json_string(*s);
+  return to_text(v);
+}
+
+Ros2MsgDecoder decoder_of(const Recording& r, const mcap::Channel& c) {
+  const auto s = r.file.schemas.find(c.schema_id);
+  if (s == r.file.schemas.end() || s->second.encoding != "ros2msg" || c.message_encoding != "cdr") {
+    throw RecordingError(r.path, 0, "channel " + c.topic + " is not cdr with a ros2msg schema");
+  }
+  try {
+    return Ros2MsgDecoder(s->second.data);
+  } catch (const std::invalid_argument& e) {
+    throw RecordingError(r.path, 0, "channel " + c.topic + ": " + e.what());
   }
 }
 
-// Widest size of every repeated field (depth-first, schema order) over the records.
-void repeated_widths(const Descriptor* d, const std::vector<const Message*>& msgs,
-                     std::vector<int>& out) {
-  for (int i = 0; i < d->field_count(); ++i) {
-    const FieldDescriptor* f = d->field(i);
-    if (f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated()) {
-      std::vector<const Message*> subs;
-      for (const Message* m : msgs) subs.push_back(&m->GetReflection()->GetMessage(*m, f));
-      repeated_widths(f->message_type(), subs, out);
-    } else if (f->is_repeated()) {
-      int widest = 0;
-      for (const Message* m : msgs) widest = std::max(widest, m->GetReflection()->FieldSize(*m, f));
-      out.push_back(f->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE ? 0 : widest);
-    }
+std::vector<DecodedField> decode(const Recording& r, const Ros2MsgDecoder& d,
+                                 const mcap::Channel& c, std::size_t index) {
+  try {
+    return d.decode(r.file.messages[index].data);
+  } catch (const std::runtime_error& e) {
+    throw RecordingError(r.path, 0, "message " + std::to_string(index) + " (" + c.topic +
+                                        "): " + e.what());
   }
-}
-
-std::string cell(const Message& root, const Column& c) {
-  const Message* m = &root;
-  for (std::size_t i = 0; i + 1 < c.path.size(); ++i) {
-    if (!m->GetReflection()->HasField(*m, c.path[i])) return "";
-    m = &m->GetReflection()->GetMessage(*m, c.path[i]);
-  }
-  const FieldDescriptor* f = c.path.back();
-  if (c.index >= 0) {
-    return c.index < m->GetReflection()->FieldSize(*m, f) ? scalar(*m, f, c.index) : "";
-  }
-  return m->GetReflection()->HasField(*m, f) ? scalar(*m, f, -1) : "";
 }
 
 }  // namespace
 
-std::size_t write_csv(const Recording& recording, Record::KindCase kind, std::ostream& out) {
-  const FieldDescriptor* kind_field = Record::descriptor()->FindFieldByNumber(static_cast<int>(kind));
-  const Descriptor* d = kind_field->message_type();
-  std::vector<const Message*> msgs;
-  for (const Record& r : recording.records) {
-    if (r.kind_case() == kind) msgs.push_back(&r.GetReflection()->GetMessage(r, kind_field));
+const mcap::Channel& channel_named(const Recording& recording, std::string_view topic) {
+  std::string known;
+  for (const auto& [id, c] : recording.file.channels) {
+    if (c.topic == topic || c.topic == "ehs/" + std::string(topic)) return c;
+    known += (known.empty() ? "" : ", ") + c.topic;
   }
-  std::vector<int> widths;
-  repeated_widths(d, msgs, widths);
-  std::vector<Column> cols;
-  std::size_t slot = 0;
-  columns_of(d, "", {}, widths, slot, cols);
+  throw std::invalid_argument("unknown topic '" + std::string(topic) + "'; the recording has " +
+                              (known.empty() ? std::string("no channels") : known));
+}
 
-  for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cols[i].name;
+std::size_t write_csv(const Recording& recording, std::string_view topic, std::ostream& out) {
+  const mcap::Channel& c = channel_named(recording, topic);
+  const Ros2MsgDecoder d = decoder_of(recording, c);
+  out << "log_time_ns,publish_time_ns";
+  for (const auto& n : d.field_names()) out << ',' << n;
   out << "\n";
-  for (const Message* m : msgs) {
-    for (std::size_t i = 0; i < cols.size(); ++i) out << (i ? "," : "") << cell(*m, cols[i]);
+  std::size_t rows = 0;
+  for (std::size_t i = 0; i < recording.file.messages.size(); ++i) {
+    const mcap::Message& m = recording.file.messages[i];
+    if (m.channel_id != c.id) continue;
+    out << m.log_time_ns << ',' << m.publish_time_ns;
+    for (const auto& f : decode(recording, d, c, i)) out << ',' << quoted(to_text(f.value));
     out << "\n";
+    ++rows;
   }
-  return msgs.size();
+  return rows;
+}
+
+std::size_t write_json_lines(const Recording& recording, std::ostream& out) {
+  std::map<std::uint16_t, std::unique_ptr<Ros2MsgDecoder>> decoders;
+  for (const auto& [id, c] : recording.file.channels) {
+    decoders.emplace(id, std::make_unique<Ros2MsgDecoder>(decoder_of(recording, c)));
+  }
+  for (std::size_t i = 0; i < recording.file.messages.size(); ++i) {
+    const mcap::Message& m = recording.file.messages[i];
+    const mcap::Channel& c = *recording.file.channel(m.channel_id);
+    out << "{\"topic\": " << json_string(c.topic) << ", \"sequence\": " << m.sequence
+        << ", \"log_time\": " << m.log_time_ns << ", \"publish_time\": " << m.publish_time_ns
+        << ", \"fields\": {";
+    bool first = true;
+    for (const auto& f : decode(recording, *decoders.at(m.channel_id), c, i)) {
+      out << (first ? "" : ", ") << json_string(f.name) << ": " << json_value(f.value);
+      first = false;
+    }
+    out << "}}\n";
+  }
+  return recording.file.messages.size();
 }
 
 }  // namespace ehs::recording::report

@@ -4,11 +4,13 @@
 //   ehs-report metrics FILE [--settle-time S] [--json]   Table 1 metrics M, mu, phi
 //   ehs-report timing FILE                               per-hop counts, latency percentiles
 //   ehs-report events FILE                               mode commands, acks, faults, lifecycle
-//   ehs-report csv FILE --topic NAME --out F.csv         any record kind as CSV
+//   ehs-report csv FILE --topic NAME --out F.csv         any topic as CSV
+//   ehs-report json FILE --out F.jsonl                   every message, every field, JSON lines
 //   ehs-report plot FILE --out-dir DIR                   tracking, estimates, disturbance, latency PNGs
 //   ehs-report compare FILE FILE... --out F.png          tracking of several runs overlaid
 //
-// Exit status: 0 done, 1 the file or the plot failed, 2 bad command line.
+// Exit status: 0 done, 1 the file or the plot failed or a metric is not
+// finite, 2 bad command line.
 
 #include <cmath>
 #include <cstdio>
@@ -22,9 +24,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "recording/record_kind.h"
 #include "common/number_text.h"
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 #include "recording/recording_error.h"
 #include "recording/report/csv_export.h"
 #include "recording/report/event_log.h"
@@ -46,7 +47,7 @@ constexpr int kDefaultHeightPx = report::FigureSize::kDefaultHeightPx;
 constexpr int kMinSizePx = 100;
 constexpr int kMaxSizePx = 10000;
 
-// Loads a recording; a truncated tail or skipped records are a warning, not an error.
+// Loads a recording; a lost tail (writer killed) is a warning, not an error.
 rec::Recording load(const std::string& path) {
   rec::Recording r = rec::read_recording(path);
   if (!r.warning.empty()) std::cerr << "ehs-report: warning: " << r.warning << "\n";
@@ -150,11 +151,15 @@ int main(int argc, char** argv) {
   events->add_option("FILE", file, "Recording")->required();
 
   std::string topics;
-  for (const auto n : rec::data_kind_names()) topics += (topics.empty() ? "" : ", ") + std::string(n);
-  auto* csv = app.add_subcommand("csv", "Export one topic (record kind) as CSV");
+  for (const auto& t : rec::kRigTopics) topics += (topics.empty() ? "" : ", ") + std::string(t.topic);
+  auto* csv = app.add_subcommand("csv", "Export one topic as CSV");
   csv->add_option("FILE", file, "Recording")->required();
-  csv->add_option("--topic", topic, "One of: " + topics)->required();
+  csv->add_option("--topic", topic, "One of: " + topics + " (the ehs/ may be left out)")->required();
   csv->add_option("--out", out_file, "CSV file to write ('-' = standard output)")->required();
+
+  auto* json_cmd = app.add_subcommand("json", "Every message of every topic as JSON lines");
+  json_cmd->add_option("FILE", file, "Recording")->required();
+  json_cmd->add_option("--out", out_file, "File to write ('-' = standard output)")->required();
 
   auto add_size = [&](CLI::App* sub) {
     sub->add_option("--width", width, "Image width, pixels")
@@ -177,7 +182,7 @@ int main(int argc, char** argv) {
       ->required()
       ->expected(2, -1);
   compare->add_option("--out", out_file, "PNG file to write")->required();
-  compare->add_option("--label", labels, "Legend entry per file (default: the header's label)");
+  compare->add_option("--label", labels, "Legend entry per file (default: the run's label)");
   add_size(compare);
 
   CLI11_PARSE(app, argc, argv);
@@ -187,26 +192,43 @@ int main(int argc, char** argv) {
       const auto r = load(file);
       report::MetricsOptions options;
       options.settle_time_s = settle_time_s;
-      print_metrics(r, report::tracking_metrics(r, options), settle_time_s, json);
+      const report::RecordingMetrics m = report::tracking_metrics(r, options);
+      print_metrics(r, m, settle_time_s, json);
+      if (!m.non_finite.empty()) {
+        std::cerr << "ehs-report: error: " << r.path << ": " << m.non_finite
+                  << " not finite: the recording holds NaN or infinite positions, references "
+                     "or currents\n";
+        return kExitFailure;
+      }
     } else if (timing->parsed()) {
       report::print_timing(std::cout, load(file));
     } else if (events->parsed()) {
       const auto r = load(file);
       report::print_events(std::cout, r, report::events(r));
     } else if (csv->parsed()) {
-      const auto kind = rec::kind_from_name(topic);
-      if (!kind || *kind == rec::Record::kHeader) {
-        std::cerr << "ehs-report: unknown topic '" << topic << "'; known topics: " << topics << "\n";
+      const auto r = load(file);
+      try {
+        (void)report::channel_named(r, topic);
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "ehs-report: " << e.what() << "\n";
         return kExitUsage;
       }
-      const auto r = load(file);
       std::size_t rows = 0;
       if (out_file == "-") {
-        rows = report::write_csv(r, *kind, std::cout);
+        rows = report::write_csv(r, topic, std::cout);
       } else {
-        write_file(out_file, [&](std::ostream& out) { rows = report::write_csv(r, *kind, out); });
+        write_file(out_file, [&](std::ostream& out) { rows = report::write_csv(r, topic, out); });
       }
-      std::cerr << "ehs-report: " << rows << " '" << topic << "' records written\n";
+      std::cerr << "ehs-report: " << rows << " '" << topic << "' messages written\n";
+    } else if (json_cmd->parsed()) {
+      const auto r = load(file);
+      std::size_t n = 0;
+      if (out_file == "-") {
+        n = report::write_json_lines(r, std::cout);
+      } else {
+        write_file(out_file, [&](std::ostream& out) { n = report::write_json_lines(r, out); });
+      }
+      std::cerr << "ehs-report: " << n << " messages written\n";
     } else if (plot_cmd->parsed()) {
       report::plot_recording(plot, load(file), out_dir, {width, height});
     } else if (compare->parsed()) {

@@ -1,98 +1,134 @@
 #include "recording/report/event_log.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <optional>
 #include <ostream>
+#include <utility>
+
+#include "services/topics/conversions.h"
+#include "supervisor/mode.h"
 
 namespace ehs::recording::report {
 namespace {
 
-std::string mode_name(SupervisorMode m) {
-  // "MODE_RUNNING" -> "RUNNING", as the supervisor and ehsctl print modes.
-  const std::string& full = SupervisorMode_Name(m);
-  const std::string prefix = "MODE_";
-  return full.rfind(prefix, 0) == 0 ? full.substr(prefix.size()) : full;
+std::string mode_name(msg::SupervisorMode m) {
+  const auto v = static_cast<int>(m);
+  if (v < 0 || v >= supervisor::kModeCount) return "mode " + std::to_string(v);
+  return std::string(supervisor::to_string(static_cast<supervisor::Mode>(v)));
 }
 
-std::string command_name(const ModeCommand& c) {
-  std::string full = ModeCommandKind_Name(c.command());
-  const std::string prefix = "CMD_";
-  if (full.rfind(prefix, 0) == 0) full = full.substr(prefix.size());
-  for (char& ch : full) ch = static_cast<char>(ch == '_' ? ' ' : std::tolower(ch));
-  if (c.command() == CMD_SWITCH_LAW) full += " " + c.law();
-  return full;
+std::string law_name(msg::ControlLawId id) { return std::string(services::law_name(id)); }
+
+std::string command_name(const msg::ModeCommand& c) {
+  const auto v = static_cast<int>(c.command());
+  if (v < 0 || v >= supervisor::kCommandKindCount) return "command " + std::to_string(v);
+  const auto kind = static_cast<supervisor::CommandKind>(v);
+  std::string out(supervisor::to_string(kind));
+  if (kind == supervisor::CommandKind::kSwitchLaw) out += " " + law_name(c.law());
+  return out;
 }
 
-std::string lifecycle_name(LifecycleState s) {
-  const std::string& full = LifecycleState_Name(s);
-  const std::string prefix = "LIFECYCLE_";
-  return full.rfind(prefix, 0) == 0 ? full.substr(prefix.size()) : full;
+std::string lifecycle_name(msg::LifecycleState s) {
+  switch (s) {
+    case msg::LIFECYCLE_CONFIGURED: return "CONFIGURED";
+    case msg::LIFECYCLE_ACTIVE: return "ACTIVE";
+    case msg::LIFECYCLE_INACTIVE: return "INACTIVE";
+    case msg::LIFECYCLE_FINISHED: return "FINISHED";
+    case msg::LIFECYCLE_FAILED: return "FAILED";
+  }
+  return "state " + std::to_string(static_cast<int>(s));
 }
+
+// Control topics carry no plant time: an event gets the newest sample time of
+// a sensor sample before it in the file.
+class PlantClock {
+ public:
+  explicit PlantClock(const Recording& r) {
+    double newest = 0.0;
+    for (const auto& d : r.all<msg::SensorSample>()) {
+      newest = std::max(newest, d.msg.stamp().sample_time_s());
+      at_.emplace_back(d.index, newest);
+    }
+  }
+  double at(std::size_t index) const {
+    const auto it = std::upper_bound(at_.begin(), at_.end(), std::make_pair(index, 1e300));
+    return it == at_.begin() ? 0.0 : std::prev(it)->second;
+  }
+
+ private:
+  std::vector<std::pair<std::size_t, double>> at_;
+};
 
 }  // namespace
 
 std::vector<Event> events(const Recording& recording) {
-  std::vector<Event> out;
-  std::optional<SupervisorStatus> last_status;
-  std::optional<bool> last_safe;
-  for (const Record& r : recording.records) {
-    if (r.has_mode_command()) {
-      const ModeCommand& c = r.mode_command();
-      out.push_back({c.t(), c.client().empty() ? "operator" : c.client(),
-                     "command '" + command_name(c) + "' (request " +
-                         std::to_string(c.request_id()) + ")"});
-    } else if (r.has_mode_ack()) {
-      const ModeAck& a = r.mode_ack();
-      std::string what = "request " + std::to_string(a.request_id()) +
-                         (a.accepted() ? " accepted" : " REJECTED");
-      if (!a.reason().empty()) what += ": " + a.reason();
-      what += " (mode " + mode_name(a.mode_after()) + ")";
-      out.push_back({a.t(), "supervisor", what});
-    } else if (r.has_status()) {
-      const SupervisorStatus& s = r.status();
-      if (!last_status) {
-        out.push_back({s.t(), "supervisor",
-                       "mode " + mode_name(s.mode()) + ", law " + s.active_law()});
-      } else {
-        if (s.mode() != last_status->mode()) {
-          out.push_back({s.t(), "supervisor",
-                         "mode " + mode_name(last_status->mode()) + " -> " + mode_name(s.mode())});
-        }
-        if (s.active_law() != last_status->active_law()) {
-          out.push_back({s.t(), "supervisor",
-                         "law " + last_status->active_law() + " -> " + s.active_law()});
-        }
-      }
-      const std::string previous_fault = last_status ? last_status->fault_reason() : "";
-      if (s.fault_reason() != previous_fault) {
-        out.push_back({s.t(), "supervisor",
-                       s.fault_reason().empty() ? "fault cleared" : "fault: " + s.fault_reason()});
-      }
-      last_status = s;
-    } else if (r.has_command()) {
-      const bool safe = r.command().safe_state();
-      if (last_safe.has_value() ? safe != *last_safe : safe) {
-        out.push_back({r.command().t(), "valve",
-                       safe ? "safe state entered (seq " + std::to_string(r.command().seq()) + ")"
-                            : "safe state left (seq " + std::to_string(r.command().seq()) + ")"});
-      }
-      last_safe = safe;
-    } else if (r.has_service_state()) {
-      const ServiceState& s = r.service_state();
-      std::string what = lifecycle_name(s.state());
-      if (s.pid() != 0) what += " (pid " + std::to_string(s.pid()) + ")";
-      if (!s.detail().empty()) what += ": " + s.detail();
-      out.push_back({s.t(), s.service(), what});
-    }
+  const PlantClock clock(recording);
+  std::vector<std::pair<std::size_t, Event>> out;  // file index, event
+  for (const auto& d : recording.all<msg::ModeCommand>()) {
+    const msg::ModeCommand& c = d.msg;
+    out.push_back({d.index, {clock.at(d.index), c.client().size() == 0 ? "operator" : c.client().to_string(),
+                             "command '" + command_name(c) + "' (request " +
+                                 std::to_string(c.request_id()) + ")"}});
   }
-  return out;
+  for (const auto& d : recording.all<msg::ModeAck>()) {
+    const msg::ModeAck& a = d.msg;
+    std::string what = "request " + std::to_string(a.request_id()) +
+                       (a.accepted() ? " accepted" : " REJECTED");
+    if (a.reason().size() != 0) what += ": " + a.reason().to_string();
+    what += " (mode " + mode_name(a.mode_after()) + ")";
+    out.push_back({d.index, {clock.at(d.index), "supervisor", what}});
+  }
+  std::optional<msg::SupervisorStatus> last;
+  for (const auto& d : recording.all<msg::SupervisorStatus>()) {
+    const msg::SupervisorStatus& s = d.msg;
+    const double t = s.last_sample_time_s();
+    auto add = [&](std::string what) { out.push_back({d.index, {t, "supervisor", std::move(what)}}); };
+    if (!last) {
+      add("mode " + mode_name(s.mode()) + ", law " + law_name(s.active_law()));
+    } else {
+      if (s.mode() != last->mode()) add("mode " + mode_name(last->mode()) + " -> " + mode_name(s.mode()));
+      if (s.active_law() != last->active_law()) {
+        add("law " + law_name(last->active_law()) + " -> " + law_name(s.active_law()));
+      }
+    }
+    const std::string previous_fault = last ? last->fault_reason().to_string() : "";
+    if (s.fault_reason().to_string() != previous_fault) {
+      add(s.fault_reason().size() == 0 ? "fault cleared" : "fault: " + s.fault_reason().to_string());
+    }
+    last = s;
+  }
+  std::optional<bool> last_safe;
+  for (const auto& d : recording.all<msg::ValveCommand>()) {
+    const bool safe = d.msg.source() == msg::COMMAND_SAFE_STATE;
+    if (last_safe.has_value() ? safe != *last_safe : safe) {
+      const std::string seq = std::to_string(d.msg.stamp().seq());
+      out.push_back({d.index, {d.msg.stamp().sample_time_s(), "valve",
+                               safe ? "safe state entered (seq " + seq + ")"
+                                    : "safe state left (seq " + seq + ")"}});
+    }
+    last_safe = safe;
+  }
+  for (const auto& d : recording.all<msg::ServiceState>()) {
+    const msg::ServiceState& s = d.msg;
+    std::string what = lifecycle_name(s.state());
+    if (s.pid() != 0) what += " (pid " + std::to_string(s.pid()) + ")";
+    if (s.detail().size() != 0) what += ": " + s.detail().to_string();
+    out.push_back({d.index, {clock.at(d.index), s.service().to_string(), what}});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Event> events;
+  events.reserve(out.size());
+  for (auto& e : out) events.push_back(std::move(e.second));
+  return events;
 }
 
 void print_events(std::ostream& out, const Recording& recording, const std::vector<Event>& ev) {
   if (ev.empty()) {
     out << recording.path << ": no supervisor or service events";
-    if (recording.header.source() == EHS_SIM) out << " (an ehs-sim run has no supervisor)";
+    if (recording.info.source == kSourceSim) out << " (an ehs-sim run has no supervisor)";
     out << "\n";
     return;
   }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 
 namespace ehs::recording::report {
 

@@ -69,8 +69,8 @@ PlotScript default_plot_script() {
 }
 
 std::string label_of(const Recording& r) {
-  if (!r.header.label().empty()) return r.header.label();
-  if (!r.header.controller().empty()) return r.header.controller();
+  if (!r.info.label.empty()) return r.info.label;
+  if (!r.info.controller.empty()) return r.info.controller;
   return std::filesystem::path(r.path).filename().string();
 }
 

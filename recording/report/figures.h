@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 #include "recording/report/plot_runner.h"
 
 namespace ehs::recording::report {
@@ -24,7 +24,7 @@ struct FigureSize {
 // (<prefix>/share/ehs-rig/ehs_plot.py next to <prefix>/bin), else the source tree's.
 PlotScript default_plot_script();
 
-// The legend label of a recording: its header's label, law, or file name.
+// The legend label of a recording: its run metadata's label, law, or file name.
 std::string label_of(const Recording& r);
 
 void plot_recording(const PlotScript& plot, const Recording& r, const std::string& out_dir,

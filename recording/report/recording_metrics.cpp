@@ -1,6 +1,9 @@
 #include "recording/report/recording_metrics.h"
 
+#include <cmath>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -12,20 +15,23 @@ RecordingMetrics tracking_metrics(const Recording& recording, const MetricsOptio
   std::unordered_map<std::uint64_t, double> true_x1;
   std::unordered_map<std::uint64_t, double> measured_x1;
   std::unordered_map<std::uint64_t, double> applied_u;
-  std::size_t requests = 0;
-  for (const Record& r : recording.records) {
-    if (r.has_truth()) true_x1.emplace(r.truth().seq(), r.truth().x1());
-    if (r.has_sensor()) measured_x1.emplace(r.sensor().seq(), r.sensor().x1());
-    if (r.has_command()) applied_u.emplace(r.command().seq(), r.command().u_ma());
-    if (r.has_request()) ++requests;
+  for (const auto& d : recording.all<msg::GroundTruth>()) {
+    true_x1.emplace(d.msg.stamp().seq(), d.msg.x1());
   }
-  if (requests == 0) {
+  for (const auto& d : recording.all<msg::SensorSample>()) {
+    measured_x1.emplace(d.msg.stamp().seq(), d.msg.x1());
+  }
+  for (const auto& d : recording.all<msg::ValveCommand>()) {
+    applied_u.emplace(d.msg.stamp().seq(), d.msg.u_ma());
+  }
+  const auto requests = recording.all<msg::ValveRequest>();
+  if (requests.empty()) {
     throw std::runtime_error(recording.path +
                              ": no valve-request records, so no reference to measure the "
                              "tracking against");
   }
 
-  const config::Scenario& scenario = recording.header.scenario();
+  const config::Scenario& scenario = recording.required_scenario();
   const control::ReferenceGenerator reference(scenario.reference());
   run::TrackingMetricsAccumulator acc(reference.fundamental_hz(), options.settle_time_s,
                                       scenario.controller().current_limit_ma());
@@ -33,17 +39,17 @@ RecordingMetrics tracking_metrics(const Recording& recording, const MetricsOptio
   out.true_position = true;
   out.applied_current = true;
   std::unordered_set<std::uint64_t> seen;
-  for (const Record& r : recording.records) {
-    if (!r.has_request()) continue;
-    const ValveRequest& q = r.request();
-    if (!seen.insert(q.seq()).second) {
+  for (const auto& d : requests) {
+    const msg::ValveRequest& q = d.msg;
+    const std::uint64_t seq = q.stamp().seq();
+    if (!seen.insert(seq).second) {
       ++out.skipped_duplicates;
       continue;
     }
     double x1 = 0.0;
-    if (const auto it = true_x1.find(q.seq()); it != true_x1.end()) {
+    if (const auto it = true_x1.find(seq); it != true_x1.end()) {
       x1 = it->second;
-    } else if (const auto m = measured_x1.find(q.seq()); m != measured_x1.end()) {
+    } else if (const auto m = measured_x1.find(seq); m != measured_x1.end()) {
       x1 = m->second;
       out.true_position = false;
     } else {
@@ -51,14 +57,22 @@ RecordingMetrics tracking_metrics(const Recording& recording, const MetricsOptio
       continue;
     }
     double u = q.u_ma();
-    if (const auto it = applied_u.find(q.seq()); it != applied_u.end()) {
+    if (const auto it = applied_u.find(seq); it != applied_u.end()) {
       u = it->second;
     } else {
       out.applied_current = false;
     }
-    acc.add(q.t(), q.xd(), x1, u);
+    acc.add(q.stamp().sample_time_s(), q.xd(), x1, u);
   }
   out.metrics = acc.result();
+  const run::TrackingMetrics& m = out.metrics;
+  const std::pair<const char*, double> named[] = {
+      {"M", m.max_error_mm},          {"mu", m.mean_error_mm},
+      {"M after settle", m.max_error_after_settle_mm}, {"max|u|", m.max_abs_u_ma},
+      {"phi", reference.fundamental_hz() > 0 ? m.phase_lag_deg : 0.0}};
+  for (const auto& [name, v] : named) {
+    if (!std::isfinite(v)) out.non_finite += (out.non_finite.empty() ? "" : ", ") + std::string(name);
+  }
   if (out.metrics.samples == 0) {
     throw std::runtime_error(recording.path +
                              ": no valve request has a sensor or ground-truth record of the same "

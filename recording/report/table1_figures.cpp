@@ -1,6 +1,6 @@
 #include "recording/report/table1_figures.h"
 
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 #include "recording/report/figures.h"
 
 namespace ehs::recording::report {
@@ -11,7 +11,7 @@ std::vector<std::string> table1_recording_files(const std::vector<run::Table1Cas
   files.reserve(cases.size());
   for (const run::Table1Case& c : cases) {
     files.push_back(dir + "/" + c.scenario.name() + "_" + c.law + (c.noisy ? "_noise" : "") +
-                    ".ehsrec");
+                    ".mcap");
   }
   return files;
 }

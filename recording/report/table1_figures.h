@@ -10,7 +10,7 @@
 
 namespace ehs::recording::report {
 
-// DIR/<scenario>_<law>[_noise].ehsrec for every case, in case order.
+// DIR/<scenario>_<law>[_noise].mcap for every case, in case order.
 std::vector<std::string> table1_recording_files(const std::vector<run::Table1Case>& cases,
                                                 const std::string& dir);
 

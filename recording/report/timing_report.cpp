@@ -8,20 +8,28 @@
 #include <ostream>
 #include <utility>
 
-#include "recording/record_kind.h"
+#include <stdexcept>
+
+#include "services/topics/topic_names.h"
 
 namespace ehs::recording::report {
 namespace {
 constexpr double kNsPerUs = 1e3;
 constexpr double kP50 = 0.5, kP90 = 0.9, kP99 = 0.99, kP999 = 0.999;
-constexpr std::array<Record::KindCase, 4> kLoopKinds = {Record::kSensor, Record::kFiltered,
-                                                        Record::kRequest, Record::kCommand};
+constexpr std::array<std::string_view, 4> kLoopTopics = {
+    services::topics::kSensorSample, services::topics::kFilteredState,
+    services::topics::kValveRequest, services::topics::kValveCommand};
 
-template <typename Message>
-bool stamps(const Message& m, std::int64_t* origin, std::int64_t* publish) {
-  *origin = m.origin_time_ns();
-  *publish = m.publish_time_ns();
-  return m.origin_time_ns() != 0 && m.publish_time_ns() != 0;
+template <class M>
+std::vector<double> ages_of(const Recording& recording) {
+  std::vector<double> ages;
+  for (const auto& d : recording.all<M>()) {
+    const msg::SampleStamp& s = d.msg.stamp();
+    if (s.origin_time_ns() != 0 && s.publish_time_ns() != 0) {
+      ages.push_back(static_cast<double>(s.publish_time_ns() - s.origin_time_ns()) / kNsPerUs);
+    }
+  }
+  return ages;
 }
 }  // namespace
 
@@ -31,33 +39,23 @@ double percentile(const std::vector<double>& sorted, double q) {
   return sorted[std::min(rank, sorted.size()) - 1];
 }
 
-std::vector<double> publish_ages_us(const Recording& recording, Record::KindCase kind) {
-  std::vector<double> ages;
-  for (const Record& r : recording.records) {
-    if (r.kind_case() != kind) continue;
-    std::int64_t origin = 0;
-    std::int64_t publish = 0;
-    bool ok = false;
-    switch (kind) {
-      case Record::kSensor: ok = stamps(r.sensor(), &origin, &publish); break;
-      case Record::kFiltered: ok = stamps(r.filtered(), &origin, &publish); break;
-      case Record::kRequest: ok = stamps(r.request(), &origin, &publish); break;
-      case Record::kCommand: ok = stamps(r.command(), &origin, &publish); break;
-      default: break;
-    }
-    if (ok) ages.push_back(static_cast<double>(publish - origin) / kNsPerUs);
-  }
-  return ages;
+std::vector<double> publish_ages_us(const Recording& recording, std::string_view loop_topic) {
+  namespace t = services::topics;
+  if (loop_topic == t::kSensorSample) return ages_of<msg::SensorSample>(recording);
+  if (loop_topic == t::kFilteredState) return ages_of<msg::FilteredState>(recording);
+  if (loop_topic == t::kValveRequest) return ages_of<msg::ValveRequest>(recording);
+  if (loop_topic == t::kValveCommand) return ages_of<msg::ValveCommand>(recording);
+  throw std::invalid_argument("'" + std::string(loop_topic) + "' is not a loop topic");
 }
 
 std::vector<LatencySummary> hop_latencies(const Recording& recording) {
   std::vector<LatencySummary> out;
-  for (const Record::KindCase kind : kLoopKinds) {
-    std::vector<double> ages = publish_ages_us(recording, kind);
+  for (const std::string_view topic : kLoopTopics) {
+    std::vector<double> ages = publish_ages_us(recording, topic);
     if (ages.empty()) continue;
     std::sort(ages.begin(), ages.end());
     LatencySummary s;
-    s.kind = std::string(kind_name(kind));
+    s.topic = std::string(topic);
     s.samples = ages.size();
     s.p50_us = percentile(ages, kP50);
     s.p90_us = percentile(ages, kP90);
@@ -69,13 +67,12 @@ std::vector<LatencySummary> hop_latencies(const Recording& recording) {
   return out;
 }
 
-std::vector<TimingStats> latest_timing(const Recording& recording) {
-  std::vector<TimingStats> out;
+std::vector<msg::TimingStats> latest_timing(const Recording& recording) {
+  std::vector<msg::TimingStats> out;
   std::map<std::pair<std::string, std::string>, std::size_t> index;
-  for (const Record& r : recording.records) {
-    if (!r.has_timing()) continue;
-    const TimingStats& s = r.timing();
-    const auto key = std::make_pair(s.service(), s.topic());
+  for (const auto& d : recording.all<msg::TimingStats>()) {
+    const msg::TimingStats& s = d.msg;
+    const auto key = std::make_pair(s.service().to_string(), s.topic().to_string());
     const auto it = index.find(key);
     if (it == index.end()) {
       index.emplace(key, out.size());
@@ -103,7 +100,7 @@ void print_timing(std::ostream& out, const Recording& recording) {
                   "service", "topic", "received", "on time", "late", "too late", "lost", "dup",
                   "p50 us", "p99 us", "p99.9 us", "max us");
     out << line.data();
-    for (const TimingStats& s : stats) {
+    for (const msg::TimingStats& s : stats) {
       std::snprintf(line.data(), line.size(),
                     "%-16s %-22s %9llu %9llu %7llu %8llu %7llu %6llu %9.1f %9.1f %9.1f %9.1f%s\n",
                     s.service().c_str(), s.topic().c_str(),
@@ -121,16 +118,16 @@ void print_timing(std::ostream& out, const Recording& recording) {
   if (!hops.empty()) {
     out << "Age at publication since the sensor sample (from the record stamps):\n";
     std::array<char, 160> line{};
-    std::snprintf(line.data(), line.size(), "%-10s %9s %9s %9s %9s %9s %9s\n", "topic", "samples",
+    std::snprintf(line.data(), line.size(), "%-20s %9s %9s %9s %9s %9s %9s\n", "topic", "samples",
                   "p50 us", "p90 us", "p99 us", "p99.9 us", "max us");
     out << line.data();
     for (const LatencySummary& h : hops) {
-      std::snprintf(line.data(), line.size(), "%-10s %9llu %9.1f %9.1f %9.1f %9.1f %9.1f\n",
-                    h.kind.c_str(), static_cast<unsigned long long>(h.samples), h.p50_us,
+      std::snprintf(line.data(), line.size(), "%-20s %9llu %9.1f %9.1f %9.1f %9.1f %9.1f\n",
+                    h.topic.c_str(), static_cast<unsigned long long>(h.samples), h.p50_us,
                     h.p90_us, h.p99_us, h.p999_us, h.max_us);
       out << line.data();
     }
-    out << "(command: the loop latency, from the sensor sample to the valve command)\n";
+    out << "(ehs/valve_command: the loop latency, from the sensor sample to the valve command)\n";
   }
 }
 

@@ -1,12 +1,14 @@
 // ehs-recorder: subscribes to every rig topic and writes one recording
-// (docs/recording.md) that ehs-report reads like an ehs-sim one.
+// (docs/recording.md): an MCAP file with one channel per topic whose messages
+// are the samples' CDR bytes, as PubSubType::serialize makes them for the wire.
 //
 //   ehs-recorder --out FILE [--scenario FILE] [--controller narc] [--gains stable]
 //                [--rig FILE] [--domain N] [--label TEXT]
 //                [--flush-records N] [--flush-sample-time S] [--flush-period S] [--fsync]
+//                [--compression zstd|none]
 //
-// The scenario, law and gains only fill the header (the recorder records what
-// the rig publishes). Everything, the flush policy and the output file
+// The scenario, law and gains only fill the run metadata and attachments (the
+// recorder records what the rig publishes). Everything, the flush policy and the output file
 // included, is checked before joining the domain: a bad value exits 2.
 // SIGINT/SIGTERM stop it cleanly (file flushed and closed, exit 0). A kill -9
 // loses at most what the flush policy buffers (docs/recording.md).
@@ -25,14 +27,15 @@
 #include <CLI/CLI.hpp>
 
 #include "recording/flush_policy.h"
-#include "recording/record_writer.h"
 #include "recording/recording_error.h"
+#include "recording/run_writer.h"
 #include "services/app/rig_config.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/service_shell.h"
 #include "services/recorder/recorder_node.h"
 #include "services/recorder/recorder_status.h"
 #include "services/recorder/rig_header.h"
+#include "recording/sim_recorder.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
 
@@ -50,10 +53,24 @@ struct RecorderOptions {
   std::string label;
   recording::FlushPolicy flush;
   double flush_period_s = kDefaultFlushPeriodS;
+  std::string compression = "zstd";
 };
 
+// The sample's bytes as the publisher's PubSubType serialised them for the
+// wire (the same generated code; no per-topic conversion).
+template <class M>
+std::string wire_bytes(const M& m) {
+  thread_local typename TopicType<M>::PubSub type;
+  M& sample = const_cast<M&>(m);  // serialize() takes void*; it only reads
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&sample)());
+  if (!type.serialize(&sample, &payload)) {
+    throw std::runtime_error(std::string("cannot serialise a ") + std::string(recording::TopicOf<M>::type));
+  }
+  return std::string(reinterpret_cast<const char*>(payload.data), payload.length);
+}
+
 int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const RecorderOptions& ro,
-                 recording::RecordWriter& writer) {
+                 recording::RunWriter& writer) {
   recorder::RecorderNode node(writer);
   // The recorder joins on its own transport (ehs_rig.proto, recorder_transport).
   config::RigConfig rig = c.rig;
@@ -64,34 +81,33 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   std::vector<std::unique_ptr<Subscription>> subs;
   // Matched writers per loop topic (DDS threads write, the loop below reads).
   std::array<std::atomic<int>, recorder::kLoopTopics> loop_writers{};
-  auto add = [&](auto* tag, const char* topic, TopicKind kind, auto on_sample) {
+  auto add = [&](auto* tag, TopicKind kind) {
     using M = std::remove_pointer_t<decltype(tag)>;
+    const std::string topic(recording::TopicOf<M>::topic);
+    const std::size_t index = recording::RunWriter::topic_index(topic);
     ReaderEvents ev;
-    if (is_loop(kind)) {
+    if (is_loop(kind) && subs.size() < loop_writers.size()) {
       std::atomic<int>& n = loop_writers.at(subs.size());  // loop topics come first
       ev.on_matched = [&n](int writers, std::int64_t) { n.store(writers); };
     }
     subs.push_back(dds.subscribe<M>(
-        topic, kind, [on_sample](const M& m, std::int64_t) { on_sample(m); }, ev));
+        topic, kind,
+        [&node, index](const M& m, std::int64_t receive_ns) {
+          node.on_sample(index, static_cast<std::uint64_t>(receive_ns),
+                         recording::own_publish_time_ns(m), wire_bytes(m));
+        },
+        ev));
   };
-  add(static_cast<msg::SensorSample*>(nullptr), topics::kSensorSample, TopicKind::kLoop,
-      [&node](const msg::SensorSample& m) { node.on_sensor(m); });
-  add(static_cast<msg::FilteredState*>(nullptr), topics::kFilteredState, TopicKind::kLoop,
-      [&node](const msg::FilteredState& m) { node.on_filtered(m); });
-  add(static_cast<msg::ValveRequest*>(nullptr), topics::kValveRequest, TopicKind::kLoopRequest,
-      [&node](const msg::ValveRequest& m) { node.on_request(m); });
-  add(static_cast<msg::ValveCommand*>(nullptr), topics::kValveCommand, TopicKind::kLoop,
-      [&node](const msg::ValveCommand& m) { node.on_command(m); });
-  add(static_cast<msg::SupervisorStatus*>(nullptr), topics::kSupervisorStatus, TopicKind::kState,
-      [&node](const msg::SupervisorStatus& m) { node.on_status(m); });
-  add(static_cast<msg::ModeCommand*>(nullptr), topics::kModeCommand, TopicKind::kCommand,
-      [&node](const msg::ModeCommand& m) { node.on_mode_command(m); });
-  add(static_cast<msg::ModeAck*>(nullptr), topics::kModeAck, TopicKind::kState,
-      [&node](const msg::ModeAck& m) { node.on_mode_ack(m); });
-  add(static_cast<msg::TimingStats*>(nullptr), topics::kTimingStats, TopicKind::kState,
-      [&node](const msg::TimingStats& m) { node.on_timing(m); });
-  add(static_cast<msg::ServiceState*>(nullptr), topics::kServiceState, TopicKind::kState,
-      [&node](const msg::ServiceState& m) { node.on_service_state(m); });
+  add(static_cast<msg::SensorSample*>(nullptr), TopicKind::kLoop);
+  add(static_cast<msg::FilteredState*>(nullptr), TopicKind::kLoop);
+  add(static_cast<msg::ValveRequest*>(nullptr), TopicKind::kLoopRequest);
+  add(static_cast<msg::ValveCommand*>(nullptr), TopicKind::kLoop);
+  add(static_cast<msg::GroundTruth*>(nullptr), TopicKind::kLoop);
+  add(static_cast<msg::SupervisorStatus*>(nullptr), TopicKind::kState);
+  add(static_cast<msg::ModeCommand*>(nullptr), TopicKind::kCommand);
+  add(static_cast<msg::ModeAck*>(nullptr), TopicKind::kState);
+  add(static_cast<msg::TimingStats*>(nullptr), TopicKind::kState);
+  add(static_cast<msg::ServiceState*>(nullptr), TopicKind::kState);
   int reported_matched = -1;
   auto matched_topics = [&loop_writers] {
     int n = 0;
@@ -122,7 +138,7 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   subs.clear();  // no handler runs after this
   node.close();
   const recorder::RecorderCounts n = node.counts();
-  const std::string summary = std::to_string(n.records) + " records written to " + ro.out +
+  const std::string summary = std::to_string(n.messages) + " messages written to " + ro.out +
                               (n.failed ? ", " + std::to_string(n.failed) + " failed" : "");
   log_line(kName, summary);
   if (failed || n.failed > 0) {
@@ -147,18 +163,21 @@ int main(int argc, char** argv) {
   app.add_option("--out", ro.out, "Recording to write (created or truncated)")->required();
   app.add_option("--label", ro.label, "Name of the run in reports and plot legends");
   app.add_option("--flush-records", ro.flush.max_records,
-                 "Flush after this many buffered records")->capture_default_str();
+                 "Close the chunk after this many messages")->capture_default_str();
   app.add_option("--flush-sample-time", ro.flush.max_sample_time_s,
-                 "Flush once the buffer spans this much plant time, s")->capture_default_str();
+                 "Close the chunk once it spans this much log time, s")->capture_default_str();
   app.add_option("--flush-period", ro.flush_period_s,
                  "Flush at least this often in wall-clock time, s")->capture_default_str();
   app.add_flag("--fsync", ro.flush.sync_to_disk, "fsync after every flush (power loss)");
+  app.add_option("--compression", ro.compression, "Chunk compression")
+      ->check(CLI::IsMember({"zstd", "none"}))
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   svc::install_stop_signals();
 
   // configure: every check, and the file itself, before joining the domain.
   svc::ServiceConfig c;
-  std::unique_ptr<ehs::recording::RecordWriter> writer;
+  std::unique_ptr<ehs::recording::RunWriter> writer;
   try {
     c = svc::configure_service(o);
     // Before any thread exists (all inherit it), and before the file is created.
@@ -175,8 +194,14 @@ int main(int argc, char** argv) {
     info.law = o.law;
     info.gains_preset = o.gains;
     info.label = ro.label;
-    writer = std::make_unique<ehs::recording::RecordWriter>(
-        ro.out, ehs::services::recorder::rig_header(c.scenario, c.rig, info), ro.flush);
+    ehs::recording::mcap::WriterOptions wo;
+    wo.flush = ro.flush;
+    wo.compression = ro.compression == "none" ? ehs::recording::mcap::Compression::kNone
+                                              : ehs::recording::mcap::Compression::kZstd;
+    writer = std::make_unique<ehs::recording::RunWriter>(
+        ro.out, ehs::services::recorder::rig_run_info(c.scenario, c.rig, info),
+        ehs::recording::parameter_set(c.scenario, o.law),
+        ehs::services::recorder::rig_files(c.scenario, c.rig), wo);
   } catch (const std::exception& e) {
     svc::log_line(svc::kName, std::string("configuration error: ") + e.what());
     return svc::kExitConfig;

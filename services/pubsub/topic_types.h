@@ -16,6 +16,7 @@ EHS_TOPIC_TYPE(SensorSample);
 EHS_TOPIC_TYPE(FilteredState);
 EHS_TOPIC_TYPE(ValveRequest);
 EHS_TOPIC_TYPE(ValveCommand);
+EHS_TOPIC_TYPE(GroundTruth);
 EHS_TOPIC_TYPE(SupervisorStatus);
 EHS_TOPIC_TYPE(ModeCommand);
 EHS_TOPIC_TYPE(ModeAck);

@@ -1,15 +1,17 @@
 #pragma once
-// The header of a rig recording: source EHS_RIG, the rig's clock, the full
-// scenario of the run, the law, its nine parameters (nominal, projection box,
-// and the truth of the simulated plant ehs-plant runs) and the writer's
-// version and start time. No DDS; the caller reads the clock.
+// What a rig recording says about its run: source ehs-rig, the rig's clock,
+// the law, its nine parameters (nominal, projection box, and the truth of the
+// simulated plant ehs-plant runs), the writer's version and start time, and
+// the scenario and rig configuration as attachments. No DDS; the caller reads
+// the clock.
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "idl/ehs_config.pb.h"
-#include "idl/ehs_recording.pb.h"
 #include "idl/ehs_rig.pb.h"
+#include "recording/run_info.h"
 
 namespace ehs::services::recorder {
 
@@ -22,7 +24,11 @@ struct RigRunInfo {
 };
 
 // Throws std::invalid_argument for an unknown law name.
-recording::Header rig_header(const config::Scenario& scenario, const config::RigConfig& rig,
-                             const RigRunInfo& info);
+recording::RunInfo rig_run_info(const config::Scenario& scenario, const config::RigConfig& rig,
+                                const RigRunInfo& info);
+
+// scenario.pbtxt, gains.pbtxt and rig.pbtxt, as Protobuf text.
+std::vector<recording::ConfigFile> rig_files(const config::Scenario& scenario,
+                                             const config::RigConfig& rig);
 
 }  // namespace ehs::services::recorder

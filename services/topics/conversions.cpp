@@ -95,6 +95,22 @@ control::ControlOutput from_msg(const msg::ValveRequest& m) {
   return out;
 }
 
+msg::GroundTruth truth_msg(const plant::PlantState& truth, double load_force_n,
+                           double load_mass_kg, double xb3_m_per_s2,
+                           const msg::SampleStamp& stamp) {
+  msg::GroundTruth m;
+  m.stamp(stamp);
+  m.load_force_n(load_force_n);
+  m.disturbance_m_per_s2(-load_force_n / load_mass_kg);
+  m.xb3_m_per_s2(xb3_m_per_s2);
+  m.x1(truth.x1);
+  m.x2(truth.x2);
+  m.p1(truth.p1);
+  m.p2(truth.p2);
+  m.valve_opening_ma(truth.spool_ma);
+  return m;
+}
+
 msg::ValveCommand make_command(double u_ma, double requested_u_ma, msg::CommandSource source,
                                const msg::SampleStamp& stamp) {
   msg::ValveCommand m;

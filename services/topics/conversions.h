@@ -13,6 +13,7 @@
 #include "controller/filtered_state.h"
 #include "controller/reference_sample.h"
 #include "idl/ehs_topics.h"
+#include "plant_sim/plant_state.h"
 #include "plant_sim/sensor_sample.h"
 
 namespace ehs::services {
@@ -34,6 +35,13 @@ control::ControlOutput from_msg(const msg::ValveRequest& m);
 // What the supervisor sends the valve (no core struct: the command is the message).
 msg::ValveCommand make_command(double u_ma, double requested_u_ma, msg::CommandSource source,
                                const msg::SampleStamp& stamp);
+
+// The true plant state of a simulated plant at the stamp's sample (ground
+// truth topic): load fL, d = -fL/m (model doc eq. 4), xb3, x1, x2, p1, p2 and
+// the spool opening.
+msg::GroundTruth truth_msg(const plant::PlantState& truth, double load_force_n,
+                           double load_mass_kg, double xb3_m_per_s2,
+                           const msg::SampleStamp& stamp);
 
 // NaN or Inf anywhere in a loop sample: it is rejected, counted and treated as missing.
 bool is_finite(const msg::SensorSample& m);

@@ -10,6 +10,9 @@ inline constexpr const char* kFilteredState = "ehs/filtered_state";  // msg::Fil
 inline constexpr const char* kValveRequest = "ehs/valve_request";    // msg::ValveRequest
 inline constexpr const char* kValveCommand = "ehs/valve_command";    // msg::ValveCommand
 
+// Simulation truth: ehs-sim, and ehs-plant when its plant is simulated.
+inline constexpr const char* kGroundTruth = "ehs/ground_truth";  // msg::GroundTruth
+
 // State topics: reliable, transient local (a late reader sees the last value).
 inline constexpr const char* kSupervisorStatus = "ehs/supervisor_status";  // msg::SupervisorStatus
 inline constexpr const char* kModeAck = "ehs/mode_ack";                    // msg::ModeAck

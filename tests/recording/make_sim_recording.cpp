@@ -1,11 +1,12 @@
 // Test helper: records one ehs-sim run, so the ehs-report CLI test has real
-// recordings to read (ehs-sim itself has no --record option yet).
+// recordings of chosen lengths to read.
 //
 //   make_sim_recording SCENARIO LAW DURATION_S OUT [noise] [rig]
 //
 // Prints the in-run mean error mu (mm) with 17 digits. With `rig` the file is
 // made to look like a distributed-rig recording: no ground truth, and
-// synthetic DDS stamps (origin = plant publish, ages growing by hop), a
+// synthetic DDS stamps (origin = plant publish, ages growing by hop; log
+// time = publish time), a
 // supervisor status and one TimingStats per hop, so timing, events and the
 // latency histogram have data.
 
@@ -14,62 +15,67 @@
 #include <cstdlib>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "config/config_loader.h"
-#include "recording/record_convert.h"
-#include "recording/record_reader.h"
-#include "recording/record_writer.h"
+#include "recording/run_recording.h"
+#include "recording/run_writer.h"
 #include "recording/sim_recorder.h"
 #include "sim/closed_loop.h"
 
 namespace {
+
 namespace rec = ehs::recording;
+namespace msg = ehs::msg;
 
 constexpr std::int64_t kStartNs = 1'700'000'000'000'000'000;
 constexpr std::int64_t kNsPerUs = 1000;
 
-template <typename M>
-void stamp(M* m, int hop) {
-  // Deterministic ages: 20..219 us per hop, so percentiles are known.
-  const auto k = static_cast<std::int64_t>(m->seq());
+// Deterministic ages: 20..219 us per hop, so percentiles are known.
+void stamp(msg::SampleStamp& s, int hop) {
+  const auto k = static_cast<std::int64_t>(s.seq());
   const std::int64_t origin = kStartNs + k * 1'000'000;
-  m->set_origin_time_ns(origin);
-  m->set_publish_time_ns(origin + hop * (20 + k % 200) * kNsPerUs);
+  s.origin_time_ns(origin);
+  s.publish_time_ns(origin + hop * (20 + k % 200) * kNsPerUs);
+}
+
+template <class M>
+void copy_stamped(const rec::Recording& in, rec::RunWriter& out, int hop) {
+  for (auto d : in.all<M>()) {
+    stamp(d.msg.stamp(), hop);
+    out.write(d.msg, static_cast<std::uint64_t>(d.msg.stamp().publish_time_ns()));
+  }
 }
 
 void make_rig_like(const std::string& from, const std::string& to) {
-  rec::RecordReader in(from);
-  rec::Header h = in.header();
-  h.set_source(rec::EHS_RIG);
-  h.set_clock(rec::REAL_TIME);
-  rec::RecordWriter out(to, h);
-  rec::SupervisorStatus status;
-  status.set_mode(rec::MODE_RUNNING);
-  status.set_active_law(h.controller());
-  out.write(rec::make_record(status));
-  rec::Record r;
-  std::uint64_t samples = 0;
-  double t = 0;
-  while (in.next(r)) {
-    if (r.has_truth()) continue;
-    if (r.has_sensor()) stamp(r.mutable_sensor(), 1), ++samples, t = r.sensor().t();
-    if (r.has_filtered()) stamp(r.mutable_filtered(), 2);
-    if (r.has_request()) stamp(r.mutable_request(), 3);
-    if (r.has_command()) stamp(r.mutable_command(), 4);
-    out.write(r);
-  }
+  const rec::Recording in = rec::read_recording(from);
+  rec::RunInfo info = in.info;
+  info.source = rec::kSourceRig;
+  info.clock = rec::kClockRealTime;
+  std::vector<rec::ConfigFile> files;
+  for (const auto& a : in.file.attachments) files.push_back({a.name, a.data});
+  rec::RunWriter out(to, info, in.parameters, files);
+  msg::SupervisorStatus status;
+  status.mode(msg::MODE_RUNNING);
+  status.active_law(msg::LAW_NARC);
+  out.write(status, kStartNs);
+  copy_stamped<msg::SensorSample>(in, out, 1);  // no ground truth: a real rig has none
+  copy_stamped<msg::FilteredState>(in, out, 2);
+  copy_stamped<msg::ValveRequest>(in, out, 3);
+  copy_stamped<msg::ValveCommand>(in, out, 4);
+  const auto samples = in.all<msg::SensorSample>().size();
   for (const char* service : {"ehs-filter", "ehs-controller", "ehs-supervisor"}) {
-    rec::TimingStats s;
-    s.set_t(t);
-    s.set_service(service);
-    s.set_topic("ehs/loop");
-    s.set_final_report(true);
-    s.set_received(samples);
-    s.set_on_time(samples);
-    out.write(rec::make_record(s));
+    msg::TimingStats s;
+    s.service(service);
+    s.topic("ehs/loop");
+    s.final_report(true);
+    s.received(samples);
+    s.on_time(samples);
+    out.write(s, kStartNs + 2'000'000'000);
   }
   out.close();
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,7 +98,8 @@ int main(int argc, char** argv) {
     info.software_version = "test";
     ehs::sim::RunResult result;
     {
-      rec::RecordWriter writer(sim_file, rec::sim_header(scenario, law, info));
+      rec::RunWriter writer(sim_file, rec::sim_run_info(scenario, law, info),
+                            rec::parameter_set(scenario, law), rec::scenario_files(scenario));
       rec::SimRecorder recorder(writer, scenario, law);
       ehs::sim::RunOptions options;
       options.on_sample = recorder.callback();

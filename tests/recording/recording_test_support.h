@@ -1,13 +1,7 @@
 #pragma once
-// Shared helpers of the recording tests: a scratch directory, raw file access,
-// and records with every field set (by reflection, so a field added to the
-// schema is covered without touching the tests).
+// Shared helpers of the recording tests: a scratch directory and raw file access.
 
-#include <cstdint>
 #include <string>
-#include <vector>
-
-#include "idl/ehs_recording.pb.h"
 
 namespace ehs::recording::testing {
 
@@ -30,19 +24,5 @@ class ScratchDir {
 
 std::string read_bytes(const std::string& path);
 void write_bytes(const std::string& path, const std::string& bytes);
-
-// Sets every field of `message` (recursively) to a value derived from `seed`,
-// different from the field's default; repeated fields get `repeated_count`
-// entries. Within a oneof only the last member stays set.
-void fill_all_fields(google::protobuf::Message& message, std::uint64_t seed, int repeated_count = 9);
-
-// One Record per member of the Record oneof except the header, every field set.
-std::vector<Record> one_of_each_kind(std::uint64_t seed);
-
-// A header with every field set (flush limits included).
-Header full_header(std::uint64_t seed);
-
-// Sensor records at t = k * dt, seq = k.
-std::vector<Record> sensor_records(std::size_t count, double dt);
 
 }  // namespace ehs::recording::testing

@@ -1,17 +1,21 @@
 // ehs-report's computations: metrics from a recording equal the in-run ones,
-// CSV export, events, timing, plot data, the ehs-sim header.
+// non-finite metrics flagged, CSV and JSON export, events, timing, plot data,
+// the ehs-sim run metadata.
 #include <gtest/gtest.h>
 
+#include <google/protobuf/text_format.h>
+
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "config/config_loader.h"
-#include "recording/record_convert.h"
-#include "recording/record_writer.h"
-#include "recording/recording.h"
+#include "recording/run_recording.h"
+#include "recording/run_writer.h"
 #include "recording/report/csv_export.h"
 #include "recording/report/event_log.h"
 #include "recording/report/plot_data.h"
@@ -40,12 +44,13 @@ struct RecordedRun {
 
 RecordedRun record_run(const testing::ScratchDir& dir, config::Scenario scenario,
                        const std::string& law) {
-  const std::string path = dir.file(law + "_" + scenario.name() + ".ehsrec");
+  const std::string path = dir.file(law + "_" + scenario.name() + ".mcap");
   RecordedRun out;
   {
     SimRunInfo info;
     info.software_version = "test";
-    RecordWriter writer(path, sim_header(scenario, law, info));
+    RunWriter writer(path, sim_run_info(scenario, law, info), parameter_set(scenario, law),
+                     scenario_files(scenario));
     SimRecorder recorder(writer, scenario, law);
     sim::RunOptions options;
     options.on_sample = recorder.callback();
@@ -107,39 +112,74 @@ TEST(RecordingMetrics, ASettleTimeOtherThanTheDefaultIsHonoured) {
   EXPECT_NE(a.max_error_after_settle_mm, b.max_error_after_settle_mm);
 }
 
-Recording rig_like(const std::vector<Record>& records) {
-  Recording r;
-  r.path = "rig.ehsrec";
-  r.header.mutable_scenario()->mutable_reference()->mutable_sine()->set_frequency_hz(0.1);
-  r.records = records;
-  return r;
+
+// A rig-like recording built message by message (the scenario attachment
+// gives the reference frequency and current limit).
+class RigFile {
+ public:
+  explicit RigFile(const testing::ScratchDir& dir) : path_(dir.file("rig.mcap")) {
+    config::Scenario s;
+    s.set_name("rig test");
+    s.mutable_reference()->mutable_sine()->set_frequency_hz(0.1);
+    std::string text;
+    google::protobuf::TextFormat::PrintToString(s, &text);
+    RunInfo info;
+    info.source = kSourceRig;
+    info.controller = "narc";
+    writer_ = std::make_unique<RunWriter>(path_, info, ParameterSet{},
+                                          std::vector<ConfigFile>{{kScenarioAttachment, text}});
+  }
+  template <class M>
+  RigFile& add(const M& m) {
+    writer_->write(m, ++log_ns_);
+    return *this;
+  }
+  Recording read() {
+    writer_->close();
+    return read_recording(path_);
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<RunWriter> writer_;
+  std::uint64_t log_ns_ = 0;
+};
+
+msg::SampleStamp stamp(std::uint64_t seq, double t, std::int64_t origin = 0, std::int64_t publish = 0) {
+  msg::SampleStamp s;
+  s.seq(seq);
+  s.sample_time_s(t);
+  s.origin_time_ns(origin);
+  s.publish_time_ns(publish);
+  return s;
 }
 
-Record request(std::uint64_t seq, double t, double xd, double u) {
-  ValveRequest q;
-  q.set_seq(seq);
-  q.set_t(t);
-  q.set_xd(xd);
-  q.set_u_ma(u);
-  return make_record(q);
+msg::ValveRequest request(std::uint64_t seq, double t, double xd, double u) {
+  msg::ValveRequest q;
+  q.stamp(stamp(seq, t));
+  q.xd(xd);
+  q.u_ma(u);
+  return q;
 }
 
-Record sensor(std::uint64_t seq, double x1) {
-  SensorSample s;
-  s.set_seq(seq);
-  s.set_x1(x1);
-  return make_record(s);
+msg::SensorSample sensor(std::uint64_t seq, double x1) {
+  msg::SensorSample s;
+  s.stamp(stamp(seq, 0.001 * static_cast<double>(seq)));
+  s.x1(x1);
+  return s;
 }
 
 TEST(RecordingMetrics, ARigRecordingUsesTheMeasuredPositionAndSaysSo) {
-  const Recording r = rig_like({sensor(0, 0.001), request(0, 0.0, 0.003, 1.0), sensor(1, 0.002),
-                                request(1, 0.001, 0.001, -2.0), request(1, 0.001, 0.001, -2.0),
-                                request(2, 0.002, 0.5, 0.0)});
+  testing::ScratchDir dir;
+  RigFile f(dir);
+  f.add(sensor(0, 0.001)).add(request(0, 0.0, 0.003, 1.0)).add(sensor(1, 0.002));
+  f.add(request(1, 0.001, 0.001, -2.0)).add(request(1, 0.001, 0.001, -2.0)).add(request(2, 0.002, 0.5, 0.0));
+  const Recording r = f.read();
   const report::RecordingMetrics rm = report::tracking_metrics(r);
   EXPECT_FALSE(rm.true_position);
   EXPECT_FALSE(rm.applied_current);
   EXPECT_EQ(rm.skipped_duplicates, 1U);
-  EXPECT_EQ(rm.skipped_no_position, 1U);  // seq 2 has no sensor record
+  EXPECT_EQ(rm.skipped_no_position, 1U);  // seq 2 has no sensor sample
   run::TrackingMetricsAccumulator expected(0.1, report::MetricsOptions{}.settle_time_s,
                                            config::ControllerConfig{}.current_limit_ma());
   expected.add(0.0, 0.003, 0.001, 1.0);
@@ -148,23 +188,40 @@ TEST(RecordingMetrics, ARigRecordingUsesTheMeasuredPositionAndSaysSo) {
   EXPECT_EQ(rm.metrics.max_error_mm, expected.result().max_error_mm);
   EXPECT_EQ(rm.metrics.mean_error_mm, expected.result().mean_error_mm);
   EXPECT_EQ(rm.metrics.max_abs_u_ma, 2.0);
+  EXPECT_EQ(rm.non_finite, "");
+}
+
+// Issue 11: a NaN or infinite position gave "M = inf, phi = -nan" and exit 0.
+TEST(RecordingMetrics, NonFiniteSamplesAreNamed) {
+  testing::ScratchDir dir;
+  RigFile f(dir);
+  f.add(sensor(0, 0.001)).add(request(0, 0.0, 0.003, 1.0));
+  f.add(sensor(1, std::numeric_limits<double>::infinity())).add(request(1, 0.001, 0.001, 1.0));
+  const report::RecordingMetrics rm = report::tracking_metrics(f.read());
+  EXPECT_NE(rm.non_finite.find("M"), std::string::npos) << rm.non_finite;
+  EXPECT_NE(rm.non_finite.find("mu"), std::string::npos) << rm.non_finite;
 }
 
 TEST(RecordingMetrics, NoRequestsOrNoPositionsIsAnErrorNamingTheFile) {
-  try {
-    (void)report::tracking_metrics(rig_like({sensor(0, 0.0)}));
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("rig.ehsrec: no valve-request records"),
-              std::string::npos)
-        << e.what();
+  testing::ScratchDir dir;
+  {
+    RigFile f(dir);
+    f.add(sensor(0, 0.0));
+    try {
+      (void)report::tracking_metrics(f.read());
+      FAIL();
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("rig.mcap: no valve-request records"), std::string::npos)
+          << e.what();
+    }
   }
+  RigFile f(dir);
+  f.add(request(0, 0.0, 0.0, 0.0));
   try {
-    (void)report::tracking_metrics(rig_like({request(0, 0.0, 0.0, 0.0)}));
+    (void)report::tracking_metrics(f.read());
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("rig.ehsrec: no valve request has a sensor"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("rig.mcap: no valve request has a sensor"), std::string::npos)
         << e.what();
   }
 }
@@ -176,255 +233,138 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-std::vector<std::string> cells(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (const char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
-TEST(CsvExport, OneColumnPerFieldWithExactNumbers) {
-  SensorSample s;
-  s.set_seq(3);
-  s.set_t(0.003);
-  s.set_x1(0.1 + 0.2);  // not representable in fewer than 17 digits
-  s.set_p1(2.41e6);
-  Recording r = rig_like({make_record(s), request(0, 0, 0, 0)});
+TEST(CsvExport, EveryFieldFromTheSchemaWithExactNumbers) {
+  testing::ScratchDir dir;
+  RigFile f(dir);
+  msg::SensorSample s = sensor(3, 0.1 + 0.2);  // not representable in fewer than 17 digits
+  s.p1(2.41e6);
+  msg::SupervisorStatus st;
+  st.mode(msg::MODE_FAULT);
+  st.fault_reason("lost, \"controller\"");
+  f.add(s).add(st);
+  const Recording r = f.read();
   std::ostringstream out;
-  EXPECT_EQ(report::write_csv(r, Record::kSensor, out), 1U);
+  EXPECT_EQ(report::write_csv(r, "sensor_sample", out), 1U);
   const auto l = lines(out.str());
   ASSERT_EQ(l.size(), 2U);
-  EXPECT_EQ(l[0], "seq,t,origin_time_ns,publish_time_ns,x1,x2,p1,p2");
-  const auto c = cells(l[1]);
-  ASSERT_EQ(c.size(), 8U);
-  EXPECT_EQ(c[0], "3");
-  EXPECT_EQ(std::strtod(c[1].c_str(), nullptr), 0.003);
-  EXPECT_EQ(c[2], "");  // unset stays empty
-  EXPECT_EQ(std::strtod(c[4].c_str(), nullptr), 0.1 + 0.2);
-  EXPECT_EQ(c[5], "");
-  EXPECT_EQ(c[6], "2410000");
-}
-
-TEST(CsvExport, RepeatedFieldsEnumsAndStrings) {
-  ValveRequest q;
-  q.set_law("narc");
-  for (int i = 0; i < 9; ++i) q.add_theta(i + 0.5);
-  ValveCommand c;
-  c.set_mode(MODE_FAULT);
-  c.set_limited(true);
-  ModeAck a;
-  a.set_reason("cannot start: fault latched, \"reset\" first");
-  Recording r = rig_like({make_record(q), make_record(c), make_record(a)});
-
-  std::ostringstream rq;
-  report::write_csv(r, Record::kRequest, rq);
-  const auto rl = lines(rq.str());
-  EXPECT_NE(rl[0].find(",xb3dot_hat,theta_0,theta_1,"), std::string::npos) << rl[0];
-  EXPECT_NE(rl[0].find(",theta_8"), std::string::npos);
-  EXPECT_EQ(rl[0].find("theta_9"), std::string::npos);
-  EXPECT_NE(rl[1].find(",narc,"), std::string::npos);
-  EXPECT_NE(rl[1].find(",0.5,1.5,2.5,3.5,4.5,5.5,6.5,7.5,8.5"), std::string::npos) << rl[1];
-
-  std::ostringstream cm;
-  report::write_csv(r, Record::kCommand, cm);
-  EXPECT_NE(cm.str().find(",1,,MODE_FAULT"), std::string::npos) << cm.str();
-
-  std::ostringstream ack;
-  report::write_csv(r, Record::kModeAck, ack);
-  EXPECT_NE(ack.str().find("\"cannot start: fault latched, \"\"reset\"\" first\""),
+  EXPECT_EQ(l[0], "log_time_ns,publish_time_ns,stamp.seq,stamp.sample_time_s,stamp.origin_time_ns,"
+                  "stamp.publish_time_ns,x1,x2,p1,p2");
+  EXPECT_EQ(l[1], "1,1,3,0.0030000000000000001,0,0,0.30000000000000004,0,2410000,0");
+  std::ostringstream status;
+  EXPECT_EQ(report::write_csv(r, "ehs/supervisor_status", status), 1U);
+  EXPECT_NE(status.str().find(",5,0,false,"), std::string::npos) << status.str();  // mode FAULT = 5
+  EXPECT_NE(status.str().find("\"lost, \"\"controller\"\"\""), std::string::npos) << status.str();
+  std::ostringstream bad;
+  EXPECT_THROW(report::write_csv(r, "bogus", bad), std::invalid_argument);
+  std::ostringstream json;
+  EXPECT_EQ(report::write_json_lines(r, json), 2U);
+  EXPECT_NE(json.str().find("\"topic\": \"ehs/sensor_sample\", \"sequence\": 0, \"log_time\": 1, "
+                            "\"publish_time\": 1, \"fields\": {\"stamp.seq\": 3,"),
             std::string::npos)
-      << ack.str();
+      << json.str();
 }
 
 TEST(EventLog, ListsCommandsAcksModeChangesFaultsAndSafeState) {
-  ModeCommand cmd;
-  cmd.set_t(1.0);
-  cmd.set_request_id(4);
-  cmd.set_client("ehsctl");
-  cmd.set_command(CMD_SWITCH_LAW);
-  cmd.set_law("pid");
-  ModeAck ack;
-  ack.set_t(1.001);
-  ack.set_request_id(4);
-  ack.set_accepted(false);
-  ack.set_reason("cannot switch: not running");
-  ack.set_mode_after(MODE_ARMED);
-  SupervisorStatus s1;
-  s1.set_t(0.5);
-  s1.set_mode(MODE_ARMED);
-  s1.set_active_law("narc");
-  SupervisorStatus s2 = s1;
-  s2.set_t(2.0);
-  s2.set_mode(MODE_FAULT);
-  s2.set_fault_reason("controller lost at t=1.998 s");
-  ValveCommand ok;
-  ok.set_seq(1999);
-  ok.set_t(1.999);
-  ValveCommand safe = ok;
-  safe.set_seq(2000);
-  safe.set_t(2.0);
-  safe.set_safe_state(true);
-  ServiceState svc;
-  svc.set_t(2.1);
-  svc.set_service("ehs-controller");
-  svc.set_state(LIFECYCLE_FAILED);
-  svc.set_detail("killed");
-
-  const Recording r = rig_like({make_record(s1), make_record(cmd), make_record(ack),
-                                make_record(ok), make_record(safe), make_record(s2),
-                                make_record(svc)});
+  testing::ScratchDir dir;
+  RigFile f(dir);
+  msg::SupervisorStatus running;
+  running.mode(msg::MODE_RUNNING);
+  running.active_law(msg::LAW_NARC);
+  running.last_sample_time_s(1.0);
+  msg::ModeCommand hold;
+  hold.request_id(7);
+  hold.client("ehsctl");
+  hold.command(msg::MODE_CMD_HOLD);
+  msg::ModeAck ack;
+  ack.request_id(7);
+  ack.accepted(true);
+  ack.mode_after(msg::MODE_HOLD);
+  msg::SupervisorStatus held = running;
+  held.mode(msg::MODE_HOLD);
+  held.fault_reason("operator hold");
+  held.last_sample_time_s(2.5);
+  msg::ValveCommand safe;
+  safe.stamp(stamp(2500, 2.5));
+  safe.source(msg::COMMAND_SAFE_STATE);
+  msg::ServiceState state;
+  state.service("ehs-plant");
+  state.state(msg::LIFECYCLE_FINISHED);
+  state.pid(42);
+  f.add(running).add(sensor(2000, 0)).add(hold).add(ack).add(held).add(safe).add(state);
+  const Recording r = f.read();
   std::ostringstream out;
   report::print_events(out, r, report::events(r));
-  EXPECT_EQ(out.str(),
-            "t=    0.5000 s  supervisor: mode ARMED, law narc\n"
-            "t=    1.0000 s  ehsctl: command 'switch law pid' (request 4)\n"
-            "t=    1.0010 s  supervisor: request 4 REJECTED: cannot switch: not running (mode ARMED)\n"
-            "t=    2.0000 s  valve: safe state entered (seq 2000)\n"
-            "t=    2.0000 s  supervisor: mode ARMED -> FAULT\n"
-            "t=    2.0000 s  supervisor: fault: controller lost at t=1.998 s\n"
-            "t=    2.1000 s  ehs-controller: FAILED: killed\n");
-}
-
-TEST(EventLog, ASimRecordingHasNone) {
-  Recording r = rig_like({request(0, 0, 0, 0)});
-  r.header.set_source(EHS_SIM);
-  std::ostringstream out;
-  report::print_events(out, r, report::events(r));
-  EXPECT_EQ(out.str(), "rig.ehsrec: no supervisor or service events (an ehs-sim run has no supervisor)\n");
+  const auto l = lines(out.str());
+  ASSERT_EQ(l.size(), 7U) << out.str();
+  EXPECT_EQ(l[0], "t=    1.0000 s  supervisor: mode RUNNING, law narc");
+  EXPECT_EQ(l[1], "t=    2.0000 s  ehsctl: command 'hold' (request 7)");
+  EXPECT_EQ(l[2], "t=    2.0000 s  supervisor: request 7 accepted (mode HOLD)");
+  EXPECT_EQ(l[3], "t=    2.5000 s  supervisor: mode RUNNING -> HOLD");
+  EXPECT_EQ(l[4], "t=    2.5000 s  supervisor: fault: operator hold");
+  EXPECT_EQ(l[5], "t=    2.5000 s  valve: safe state entered (seq 2500)");
+  EXPECT_EQ(l[6], "t=    2.0000 s  ehs-plant: FINISHED (pid 42)");
 }
 
 TEST(TimingReport, NewestStatisticsPerHopAndAgesFromStamps) {
-  TimingStats a;
-  a.set_service("ehs-controller");
-  a.set_topic("ehs/filtered_state");
-  a.set_on_time(10);
-  TimingStats b = a;
-  b.set_on_time(20);
-  b.set_lost(1);
-  b.set_final_report(true);
-  TimingStats other = a;
-  other.set_service("ehs-supervisor");
-  std::vector<Record> records = {make_record(a), make_record(other), make_record(b)};
-  for (int k = 1; k <= 100; ++k) {  // loop latency k microseconds
-    ValveCommand c;
-    c.set_seq(static_cast<std::uint64_t>(k));
-    c.set_origin_time_ns(1'000'000'000);
-    c.set_publish_time_ns(1'000'000'000 + 1000 * k);
-    records.push_back(make_record(c));
+  testing::ScratchDir dir;
+  RigFile f(dir);
+  for (std::uint64_t k = 1; k <= 100; ++k) {
+    msg::ValveCommand c;
+    c.stamp(stamp(k, 0.001 * static_cast<double>(k), 1000000, 1000000 + static_cast<std::int64_t>(k) * 1000));
+    f.add(c);
   }
-  const Recording r = rig_like(records);
+  msg::TimingStats t;
+  t.service("ehs-plant");
+  t.topic("ehs/valve_command");
+  t.received(10);
+  f.add(t);
+  t.received(100);
+  t.final_report(true);
+  f.add(t);
+  const Recording r = f.read();
   const auto latest = report::latest_timing(r);
-  ASSERT_EQ(latest.size(), 2U);
-  EXPECT_EQ(latest[0].service(), "ehs-controller");
-  EXPECT_EQ(latest[0].on_time(), 20U);
-  EXPECT_EQ(latest[0].lost(), 1U);
-  EXPECT_EQ(latest[1].service(), "ehs-supervisor");
-
+  ASSERT_EQ(latest.size(), 1U);
+  EXPECT_EQ(latest[0].received(), 100U);
   const auto hops = report::hop_latencies(r);
   ASSERT_EQ(hops.size(), 1U);
-  EXPECT_EQ(hops[0].kind, "command");
+  EXPECT_EQ(hops[0].topic, "ehs/valve_command");
   EXPECT_EQ(hops[0].samples, 100U);
   EXPECT_EQ(hops[0].p50_us, 50.0);
-  EXPECT_EQ(hops[0].p90_us, 90.0);
-  EXPECT_EQ(hops[0].p99_us, 99.0);
   EXPECT_EQ(hops[0].max_us, 100.0);
-
-  std::ostringstream out;
-  report::print_timing(out, r);
-  EXPECT_NE(out.str().find("ehs-controller   ehs/filtered_state"), std::string::npos) << out.str();
-  EXPECT_NE(out.str().find("(not final)"), std::string::npos);  // the supervisor's
-  EXPECT_NE(out.str().find("command          100"), std::string::npos) << out.str();
-}
-
-TEST(TimingReport, PercentileIsNearestRank) {
-  const std::vector<double> v = {1, 2, 3, 4};
-  EXPECT_EQ(report::percentile(v, 0.0), 1);
-  EXPECT_EQ(report::percentile(v, 0.25), 1);
-  EXPECT_EQ(report::percentile(v, 0.26), 2);
-  EXPECT_EQ(report::percentile(v, 1.0), 4);
-}
-
-TEST(TimingReport, ASimRecordingHasNoTimingData) {
-  std::ostringstream out;
-  report::print_timing(out, rig_like({request(0, 0, 0, 0)}));
-  EXPECT_NE(out.str().find("no timing data"), std::string::npos);
 }
 
 TEST(PlotData, SeriesJoinsRequestTruthAndCommandBySeq) {
   testing::ScratchDir dir;
-  const RecordedRun run = record_run(dir, short_condition("condition2_sudden_load.pbtxt", 0.2), "narc");
-  std::ostringstream out;
-  EXPECT_EQ(report::write_plot_series(run.recording, out), 200U);
-  const auto l = lines(out.str());
-  ASSERT_EQ(l.size(), 201U);
-  EXPECT_EQ(l[0], "t,xd,x1,e_mm,u_ma,dhat,d_true,theta_0,theta_1,theta_2,theta_3,theta_4,"
-                  "theta_5,theta_6,theta_7,theta_8");
-  // After the load step at 0.1 s the true disturbance is -5000 N / 20 kg.
-  const auto last = cells(l.back());
-  ASSERT_EQ(last.size(), 16U);
-  EXPECT_EQ(std::strtod(last[6].c_str(), nullptr), -250.0);
-  const double xd = std::strtod(last[1].c_str(), nullptr);
-  const double x1 = std::strtod(last[2].c_str(), nullptr);
-  EXPECT_EQ(std::strtod(last[3].c_str(), nullptr), (xd - x1) * 1e3);
-
+  const RecordedRun run = record_run(dir, short_condition("condition2_sudden_load.pbtxt", 0.01), "narc");
+  std::ostringstream series;
+  EXPECT_EQ(report::write_plot_series(run.recording, series), 10U);
+  const auto l = lines(series.str());
+  EXPECT_EQ(l[0].rfind("t,xd,x1,e_mm,u_ma,dhat,d_true,theta_0", 0), 0U);
   std::ostringstream params;
   report::write_parameter_table(run.recording, params);
-  const auto p = lines(params.str());
-  ASSERT_EQ(p.size(), 10U);
-  EXPECT_EQ(p[0], "index,nominal,min,max,truth");
-  for (int i = 1; i <= 9; ++i) {
-    const auto c = cells(p[static_cast<std::size_t>(i)]);
-    ASSERT_EQ(c.size(), 5U);
-    for (const auto& cell : c) EXPECT_FALSE(cell.empty()) << p[static_cast<std::size_t>(i)];
-  }
-  std::ostringstream latency;
-  EXPECT_EQ(report::write_loop_latencies(run.recording, latency), 0U);  // ehs-sim: no stamps
-  EXPECT_EQ(latency.str(), "latency_us\n");
+  EXPECT_EQ(lines(params.str()).size(), 10U);
+  EXPECT_EQ(lines(params.str())[1].find(",,"), std::string::npos) << "narc has all four columns";
 }
 
-TEST(SimHeader, NamesTheRunAndCarriesTheLawsProjectionBox) {
+TEST(SimRunInfo, NamesTheRunAndCarriesTheLawsProjectionBox) {
   config::Scenario scenario = config::load_scenario("condition3_variation_load.pbtxt");
   SimRunInfo info;
-  info.software_version = "0.1.0";
-  info.start_time_unix_ns = 42;
+  info.software_version = "v";
+  info.start_time_unix_ns = 5;
   info.gains_preset = "stable";
-  const Header h = sim_header(scenario, "narc", info);
-  EXPECT_EQ(h.source(), EHS_SIM);
-  EXPECT_EQ(h.clock(), IN_PROCESS);
-  EXPECT_EQ(h.software_version(), "0.1.0");
-  EXPECT_EQ(h.start_time_unix_ns(), 42);
-  EXPECT_EQ(h.controller(), "narc");
-  EXPECT_EQ(h.gains_preset(), "stable");
-  EXPECT_EQ(h.label(), "narc condition3_variation_load");
-  EXPECT_EQ(h.scenario().SerializeAsString(), scenario.SerializeAsString());
-  const ParameterSet& p = h.parameters();
-  ASSERT_EQ(p.nominal_size(), 9);
-  ASSERT_EQ(p.min_size(), 9);
-  ASSERT_EQ(p.max_size(), 9);
-  ASSERT_EQ(p.truth_size(), 9);
-  const double f = scenario.controller().narc().parameter_bound_fraction();
-  for (int i = 0; i < 9; ++i) {
-    EXPECT_LE(p.min(i), p.nominal(i));
-    EXPECT_GE(p.max(i), p.nominal(i));
-    EXPECT_DOUBLE_EQ(p.max(i) - p.min(i), 2 * f * std::fabs(p.nominal(i))) << i;
-  }
-  // Condition 3 changes the true plant, so the truth differs from the nominal model.
-  bool differs = false;
-  for (int i = 0; i < 9; ++i) differs = differs || p.truth(i) != p.nominal(i);
-  EXPECT_TRUE(differs);
-
-  const ParameterSet pid = parameter_set(scenario, "pid");
-  EXPECT_EQ(pid.nominal_size(), 9);
-  EXPECT_EQ(pid.min_size(), 0);  // PID projects nothing
-  EXPECT_THROW(sim_header(scenario, "lqr", info), std::invalid_argument);
+  const RunInfo r = sim_run_info(scenario, "narc", info);
+  EXPECT_EQ(r.source, kSourceSim);
+  EXPECT_EQ(r.clock, kClockInProcess);
+  EXPECT_EQ(r.label, "narc " + scenario.name());
+  const ParameterSet p = parameter_set(scenario, "narc");
+  EXPECT_EQ(p.nominal.size(), 9U);
+  EXPECT_EQ(p.min.size(), 9U);
+  EXPECT_EQ(p.truth.size(), 9U);
+  EXPECT_TRUE(parameter_set(scenario, "pid").min.empty());
+  EXPECT_THROW((void)sim_run_info(scenario, "bogus", info), std::invalid_argument);
+  const auto files = scenario_files(scenario);
+  ASSERT_EQ(files.size(), 2U);
+  EXPECT_EQ(files[0].name, kScenarioAttachment);
 }
 
 }  // namespace

@@ -80,12 +80,14 @@ gtest_discover_tests(services_realtime_test DISCOVERY_TIMEOUT 60
 target_compile_definitions(services_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_realtime_test ehs-rig ehs-sim)
 
-# ehs-recorder (docs/recording.md). The conversion unit and loop logic without
-# DDS; then the real recorder on the rig. Domains 210-214: the brief asked for
+# ehs-recorder (docs/recording.md). The loop logic without DDS and the wire
+# bytes (PubSubType::serialize = recording/cdr_codec.h); then the real
+# recorder on the rig. Domains 210-214: the brief asked for
 # 240-254, but Fast DDS (and idl/ehs_rig.proto's domain_id max) stops at 232.
 ehs_add_test(services_recorder_unit_test
-  SOURCES recorder_convert_test.cpp
-  LIBS ehs_rig_recorder
+  SOURCES recorder_node_test.cpp ${CMAKE_SOURCE_DIR}/tests/recording/cdr_fill.cpp
+    ${CMAKE_SOURCE_DIR}/tests/recording/recording_test_support.cpp
+  LIBS ehs_rig_recorder ehs_topic_pubsub ehs_topic_schemas
   LABELS unit)
 ehs_add_test(services_recorder_integration_test
   SOURCES recorder_integration_test.cpp
@@ -93,6 +95,13 @@ ehs_add_test(services_recorder_integration_test
   LABELS integration)
 target_compile_definitions(services_recorder_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_recorder_integration_test ehs-rig ehs-recorder ehs-sim)
+# A rig recording read by the official Python readers (tests/recording/python),
+# field for field against ehs-report's C++ dump. Domain 214.
+add_test(NAME services_recorder_official_readers
+  COMMAND ${CMAKE_SOURCE_DIR}/tests/recording/python/official_readers_test.sh
+          ${CMAKE_BINARY_DIR}/venv/bin/python3 $<TARGET_FILE:ehs-report> rig
+          $<TARGET_FILE:ehs-rig> ${EHS_CONFIG_DIR} 214)
+set_tests_properties(services_recorder_official_readers PROPERTIES LABELS integration TIMEOUT 300)
 # 18 rig runs of 2 s with figures: about a minute or two; in the default suite too.
 # Not ehs_add_test: two labels (gtest_discover_tests cannot pass a list), so
 # the tests are found in the source and labelled here.

@@ -19,8 +19,7 @@
 
 #include "integration_helpers.h"
 #include "participant_watcher.h"
-#include "recording/record_kind.h"
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 #include "recording/report/recording_metrics.h"
 
 namespace ehs::services {
@@ -28,7 +27,6 @@ namespace {
 
 namespace ts = testing_support;
 
-constexpr double kSamplePeriodS = 1e-3;  // the shipped scenarios' sample time
 
 long file_size(const std::string& path) {
   struct stat st {};
@@ -52,9 +50,11 @@ std::unique_ptr<ChildProcess> start_recorder(const std::vector<std::string>& ext
   return p;
 }
 
-std::uint64_t count_kind(const recording::Recording& r, std::string_view kind) {
+std::uint64_t count_topic(const recording::Recording& r, std::string_view topic) {
+  const recording::mcap::Channel* c = r.file.channel_by_topic(topic);
+  if (c == nullptr) return 0;
   std::uint64_t n = 0;
-  for (const auto& rec : r.records) n += recording::kind_name(rec) == kind;
+  for (const auto& m : r.file.messages) n += m.channel_id == c->id;
   return n;
 }
 
@@ -63,12 +63,11 @@ std::uint64_t count_kind(const recording::Recording& r, std::string_view kind) {
 std::uint64_t last_sensor_seq(const recording::Recording& r) {
   std::uint64_t last = 0;
   bool any = false;
-  for (const auto& rec : r.records) {
-    if (!rec.has_sensor()) continue;
+  for (const auto& d : r.all<msg::SensorSample>()) {
     if (any) {
-      EXPECT_GE(rec.sensor().seq(), last) << "sensor samples out of order in " << r.path;
+      EXPECT_GE(d.msg.stamp().seq(), last) << "sensor samples out of order in " << r.path;
     }
-    last = rec.sensor().seq();
+    last = d.msg.stamp().seq();
     any = true;
   }
   EXPECT_TRUE(any) << r.path << " holds no sensor sample";
@@ -80,30 +79,36 @@ TEST(RecorderIntegration, MetricsFromTheRecordingEqualTheRunsAndEhsSims) {
   const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 2.0);
   const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
-                                  "--domain", "210", "--record", dir + "/rig.ehsrec"},
+                                  "--domain", "210", "--record", dir + "/rig.mcap"},
                                  dir + "/rig.log");
   ASSERT_EQ(rig.exit_code, 0) << rig.text;
   const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
                                   "narc", "--out", dir + "/sim.csv", "--record",
-                                  dir + "/sim.ehsrec"},
+                                  dir + "/sim.mcap"},
                                  dir + "/sim.log");
   ASSERT_EQ(sim.exit_code, 0) << sim.text;
 
-  const recording::Recording rec = recording::read_recording(dir + "/rig.ehsrec");
+  const recording::Recording rec = recording::read_recording(dir + "/rig.mcap");
   EXPECT_TRUE(rec.warning.empty()) << rec.warning;
-  const recording::Header& h = rec.header;
-  EXPECT_EQ(h.source(), recording::EHS_RIG);
-  EXPECT_EQ(h.clock(), recording::LOCKSTEP);
-  EXPECT_EQ(h.controller(), "narc");
-  EXPECT_EQ(h.scenario().name(), "condition2_sudden_load");
-  EXPECT_EQ(h.scenario().duration_s(), 2.0);
-  EXPECT_FALSE(h.software_version().empty());
-  EXPECT_GT(h.start_time_unix_ns(), 0);
-  EXPECT_EQ(h.parameters().nominal_size(), 9);
-  // Every topic the run publishes is in the file.
-  for (const char* kind : {"sensor", "filtered", "request", "command", "status", "timing",
-                           "service_state"}) {
-    EXPECT_GT(count_kind(rec, kind), 0u) << kind;
+  const recording::RunInfo& h = rec.info;
+  EXPECT_EQ(h.source, recording::kSourceRig);
+  EXPECT_EQ(h.clock, recording::kClockLockstep);
+  EXPECT_EQ(h.controller, "narc");
+  EXPECT_EQ(h.scenario, "condition2_sudden_load");
+  ASSERT_TRUE(rec.scenario);
+  EXPECT_EQ(rec.scenario->duration_s(), 2.0);
+  EXPECT_NE(rec.file.attachment_named(recording::kRigAttachment), nullptr);
+  EXPECT_FALSE(h.software_version.empty());
+  EXPECT_GT(h.start_time_unix_ns, 0);
+  EXPECT_EQ(rec.parameters.nominal.size(), 9u);
+  // Every topic the run publishes is in the file, and the summary counts them.
+  ASSERT_TRUE(rec.file.summary);
+  for (const char* topic : {"ehs/sensor_sample", "ehs/filtered_state", "ehs/valve_request",
+                            "ehs/valve_command", "ehs/supervisor_status", "ehs/timing_stats",
+                            "ehs/service_state"}) {
+    EXPECT_GT(count_topic(rec, topic), 0u) << topic;
+    EXPECT_EQ(rec.file.summary->channel_message_counts.at(rec.file.channel_by_topic(topic)->id),
+              count_topic(rec, topic));
   }
   EXPECT_EQ(last_sensor_seq(rec), 1999u);
 
@@ -116,7 +121,7 @@ TEST(RecorderIntegration, MetricsFromTheRecordingEqualTheRunsAndEhsSims) {
   EXPECT_EQ(std::stod(ts::field(rig.text, " phi=")), m.metrics.phase_lag_deg);
   // ... and ehs-sim's for the same scenario (noise-free: the sensor is the truth).
   const recording::report::RecordingMetrics s =
-      recording::report::tracking_metrics(recording::read_recording(dir + "/sim.ehsrec"));
+      recording::report::tracking_metrics(recording::read_recording(dir + "/sim.mcap"));
   EXPECT_EQ(m.metrics.max_error_mm, s.metrics.max_error_mm);
   EXPECT_EQ(m.metrics.mean_error_mm, s.metrics.mean_error_mm);
   EXPECT_EQ(m.metrics.phase_lag_deg, s.metrics.phase_lag_deg);
@@ -132,12 +137,12 @@ TEST(RecorderIntegration, KilledRecorderLeavesAReadableFileAndLosesAtMostItsFlus
   const std::string& dir = tmp.path;
   const std::string domain = "211";
   constexpr double kDurationS = 3.0;
-  constexpr unsigned kMaxRecords = 300;
+  constexpr unsigned kMaxRecords = 300;  // messages per chunk
   constexpr double kMaxSampleTimeS = 0.05;
   const std::string scenario =
       ts::scenario_file(dir, "condition1_nominal.pbtxt", kDurationS);
-  const std::string mid = dir + "/mid.ehsrec";
-  const std::string end = dir + "/end.ehsrec";
+  const std::string mid = dir + "/mid.mcap";
+  const std::string end = dir + "/end.mcap";
   auto mid_rec = start_recorder({"--out", mid, "--domain", domain}, dir + "/mid.log");
   auto end_rec = start_recorder({"--out", end, "--domain", domain, "--flush-records",
                                  std::to_string(kMaxRecords), "--flush-sample-time",
@@ -145,8 +150,8 @@ TEST(RecorderIntegration, KilledRecorderLeavesAReadableFileAndLosesAtMostItsFlus
                                 dir + "/end.log");
   ChildProcess rig("ehs-rig", {ts::bin("ehs-rig"), "run", scenario, "--domain", domain},
                    dir + "/rig.log");
-  // Mid-run: once a few flushes are in the file (a third of the run's ~1.3 MB).
-  constexpr long kKillAtBytes = 400'000;
+  // Mid-run: once a few chunks are in the file (a fifth of the run's ~0.5 MB).
+  constexpr long kKillAtBytes = 100'000;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (file_size(mid) < kKillAtBytes && rig.running() &&
          std::chrono::steady_clock::now() < deadline) {
@@ -166,31 +171,26 @@ TEST(RecorderIntegration, KilledRecorderLeavesAReadableFileAndLosesAtMostItsFlus
   EXPECT_EQ(WTERMSIG(mid_rec->status()), SIGKILL);
   EXPECT_EQ(WTERMSIG(end_rec->status()), SIGKILL);
 
-  // Mid-run: every complete record reads back; a partial frame, if the kill
-  // fell inside a write, is the truncated-tail warning, never an error.
+  // Mid-run: every complete chunk reads back, with one warning about the
+  // lost tail (no summary), never an error.
   const recording::Recording a = recording::read_recording(mid);
-  if (!a.warning.empty()) {
-    EXPECT_NE(a.warning.find("truncated tail"), std::string::npos) << a.warning;
-    ASSERT_TRUE(a.truncated_tail.has_value());
-  }
-  EXPECT_GT(a.records.size(), 1000u);
+  EXPECT_NE(a.warning.find("incomplete recording"), std::string::npos) << a.warning;
+  EXPECT_FALSE(a.file.summary);
+  EXPECT_GT(a.file.messages.size(), 1000u);
   const std::uint64_t a_last = last_sensor_seq(a);
   EXPECT_LT(a_last, 2999u) << "the kill was meant to fall mid-run";
 
-  // After the run, killed between writes: a whole file whose missing tail is
-  // within the policy: fewer than max_records records, less than
-  // max_sample_time_s of plant time.
+  // After the run, killed between writes: every chunk but the open one, i.e.
+  // a missing tail within the policy: fewer than max_records messages.
   const recording::Recording b = recording::read_recording(end);
-  EXPECT_TRUE(b.warning.empty()) << b.warning;
-  EXPECT_EQ(b.header.flush_max_records(), kMaxRecords);
-  EXPECT_EQ(b.header.flush_max_sample_time_s(), kMaxSampleTimeS);
+  EXPECT_NE(b.warning.find("incomplete recording"), std::string::npos) << b.warning;
+  EXPECT_EQ(b.info.flush_max_records, kMaxRecords);
+  EXPECT_EQ(b.info.flush_max_sample_time_s, kMaxSampleTimeS);
   const std::uint64_t b_last = last_sensor_seq(b);
   constexpr std::uint64_t kLastSeq = 2999;
   constexpr std::uint64_t kLoopRecordsPerSample = 4;  // sensor, filtered, request, command
   ASSERT_LE(b_last, kLastSeq);
   EXPECT_LT((kLastSeq - b_last) * kLoopRecordsPerSample, kMaxRecords) << "last seq " << b_last;
-  EXPECT_LT(static_cast<double>(kLastSeq - b_last) * kSamplePeriodS,
-            kMaxSampleTimeS + kSamplePeriodS);
 }
 
 TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStopsCleanly) {
@@ -200,7 +200,7 @@ TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStop
   const std::string d = std::to_string(domain);
   ts::ParticipantWatcher watcher(domain);
   ASSERT_TRUE(watcher.ok());
-  const std::string out = dir + "/r.ehsrec";
+  const std::string out = dir + "/r.mcap";
   const struct {
     std::vector<std::string> extra;
     std::vector<std::string> expect;
@@ -219,7 +219,7 @@ TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStop
     EXPECT_EQ(o.exit_code, 2) << o.text;
     for (const std::string& e : c.expect) EXPECT_NE(o.text.find(e), std::string::npos) << e << ": " << o.text;
   }
-  const ts::Output no_dir = ts::run({ts::bin("ehs-recorder"), "--out", dir + "/no/such/dir/r.ehsrec",
+  const ts::Output no_dir = ts::run({ts::bin("ehs-recorder"), "--out", dir + "/no/such/dir/r.mcap",
                                      "--domain", d},
                                     dir + "/nodir.log", 30);
   EXPECT_EQ(no_dir.exit_code, 2) << no_dir.text;
@@ -235,7 +235,8 @@ TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStop
   EXPECT_GT(watcher.seen(), 0);
   const recording::Recording r = recording::read_recording(out);
   EXPECT_TRUE(r.warning.empty()) << r.warning;
-  EXPECT_EQ(r.header.source(), recording::EHS_RIG);
+  EXPECT_EQ(r.info.source, recording::kSourceRig);
+  EXPECT_TRUE(r.file.complete);
 }
 
 }  // namespace

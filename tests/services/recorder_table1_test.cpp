@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "integration_helpers.h"
-#include "recording/recording.h"
+#include "recording/run_recording.h"
 
 namespace ehs::services {
 namespace {
@@ -46,18 +46,19 @@ TEST(RecorderTable1, RecordDirHoldsEighteenRigRecordingsAndTheFigures) {
   ASSERT_EQ(out.exit_code, 0) << out.text;
   int recordings = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.path().extension() != ".ehsrec") continue;
+    if (e.path().extension() != ".mcap") continue;
     ++recordings;
     const recording::Recording r = recording::read_recording(e.path().string());
     EXPECT_TRUE(r.warning.empty()) << r.warning;
-    EXPECT_EQ(r.header.source(), recording::EHS_RIG) << e.path();
-    EXPECT_EQ(r.header.scenario().duration_s(), 2.0) << e.path();
+    EXPECT_EQ(r.info.source, recording::kSourceRig) << e.path();
+    ASSERT_TRUE(r.scenario) << e.path();
+    EXPECT_EQ(r.scenario->duration_s(), 2.0) << e.path();
     // 2000 samples x 4 loop topics, less what a recorder starved of CPU beside
     // two rigs drops from the best-effort loop topics (up to ~12 % seen).
-    EXPECT_GT(r.records.size(), 4000u) << e.path();
+    EXPECT_GT(r.file.messages.size(), 4000u) << e.path();
   }
   EXPECT_EQ(recordings, 18);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/condition2_sudden_load_pid_noise.ehsrec"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/condition2_sudden_load_pid_noise.mcap"));
   constexpr std::uint32_t kW = 1200, kH = 800;  // the default figure size
   for (const char* cond : {"condition1_nominal", "condition2_sudden_load",
                            "condition3_variation_load"}) {

@@ -50,8 +50,8 @@ printf 't,u\n0,0\n0.5,abc\n' >"$tmp/badu.csv"
 "$sim" open-loop --input "$tmp/badu.csv" --out "$tmp/ol.csv" 2>"$tmp/err"; rc=$?
 check "bad valve CSV fails naming file and line" "[ $rc -ne 0 ] && grep -q 'badu.csv:3' '$tmp/err'"
 
-"$sim" run --scenario condition2_sudden_load.pbtxt --controller drc --out "$tmp/r.csv" --record "$tmp/r.ehsrec" >"$tmp/run.txt"
-"$report" metrics "$tmp/r.ehsrec" >"$tmp/rep.txt"
+"$sim" run --scenario condition2_sudden_load.pbtxt --controller drc --out "$tmp/r.csv" --record "$tmp/r.mcap" >"$tmp/run.txt"
+"$report" metrics "$tmp/r.mcap" >"$tmp/rep.txt"
 mu_run=$(sed -E 's/.*mu = ([0-9.]+) mm.*/\1/' "$tmp/run.txt")
 mu_rec=$(head -1 "$tmp/rep.txt" | sed -E 's/.*mu = ([0-9.]+) mm.*/\1/')
 check "run --record writes a recording whose metrics equal the run's" "[ -n '$mu_run' ] && [ '$mu_run' = '$mu_rec' ]"
