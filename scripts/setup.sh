@@ -17,6 +17,8 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # recording reports and plots
   python3-matplotlib python3-numpy python3-protobuf
+  # the official MCAP readers for the recording tests, in build/venv (PyPI)
+  python3-venv
   # container base image built offline
   debootstrap
   # process tools used by the integration tests

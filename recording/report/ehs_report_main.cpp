@@ -6,6 +6,7 @@
 //   ehs-report events FILE                               mode commands, acks, faults, lifecycle
 //   ehs-report csv FILE --topic NAME --out F.csv         any topic as CSV
 //   ehs-report json FILE --out F.jsonl                   every message, every field, JSON lines
+//   ehs-report info FILE                                 run metadata, messages per topic, time range
 //   ehs-report plot FILE --out-dir DIR                   tracking, estimates, disturbance, latency PNGs
 //   ehs-report compare FILE FILE... --out F.png          tracking of several runs overlaid
 //
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -110,6 +112,37 @@ void print_metrics(const rec::Recording& r, const report::RecordingMetrics& rm,
   std::printf("\n");
 }
 
+// What is in the file: the run, then per channel the messages in the data
+// (and the summary's count when they differ), the log-time range, the chunks.
+void print_info(const rec::Recording& r) {
+  std::printf("%s: %s, source %s, clock %s, law %s, gains %s, label '%s', %s\n", r.path.c_str(),
+              r.info.software_version.c_str(), r.info.source.c_str(), r.info.clock.c_str(),
+              r.info.controller.c_str(), r.info.gains_preset.c_str(), r.info.label.c_str(),
+              r.file.complete ? "complete" : "INCOMPLETE (no summary)");
+  std::map<std::uint16_t, std::uint64_t> counts;
+  std::uint64_t first = 0, last = 0;
+  for (const auto& m : r.file.messages) {
+    if (counts.empty() || m.log_time_ns < first) first = m.log_time_ns;
+    if (counts.empty() || m.log_time_ns > last) last = m.log_time_ns;
+    ++counts[m.channel_id];
+  }
+  for (const auto& [id, c] : r.file.channels) {
+    const std::uint64_t n = counts.count(id) ? counts.at(id) : 0;
+    std::printf("  %-24s %10llu messages", c.topic.c_str(), static_cast<unsigned long long>(n));
+    if (r.file.summary && r.file.summary->channel_message_counts.count(id) &&
+        r.file.summary->channel_message_counts.at(id) != n) {
+      std::printf("  (summary says %llu)", static_cast<unsigned long long>(
+                                               r.file.summary->channel_message_counts.at(id)));
+    }
+    std::printf("\n");
+  }
+  constexpr double kNsPerS = 1e9;
+  std::printf("  %zu messages, log time %.6f s .. %.6f s (%.3f s), %llu chunks, %zu attachments\n",
+              r.file.messages.size(), static_cast<double>(first) / kNsPerS,
+              static_cast<double>(last) / kNsPerS, static_cast<double>(last - first) / kNsPerS,
+              static_cast<unsigned long long>(r.file.chunks), r.file.attachments.size());
+}
+
 template <typename Writer>
 void write_file(const std::string& path, Writer&& writer) {
   std::ofstream out(path);
@@ -156,6 +189,9 @@ int main(int argc, char** argv) {
   csv->add_option("FILE", file, "Recording")->required();
   csv->add_option("--topic", topic, "One of: " + topics + " (the ehs/ may be left out)")->required();
   csv->add_option("--out", out_file, "CSV file to write ('-' = standard output)")->required();
+
+  auto* info = app.add_subcommand("info", "Run metadata, messages per topic, time range");
+  info->add_option("FILE", file, "Recording")->required();
 
   auto* json_cmd = app.add_subcommand("json", "Every message of every topic as JSON lines");
   json_cmd->add_option("FILE", file, "Recording")->required();
@@ -220,6 +256,8 @@ int main(int argc, char** argv) {
         write_file(out_file, [&](std::ostream& out) { rows = report::write_csv(r, topic, out); });
       }
       std::cerr << "ehs-report: " << rows << " '" << topic << "' messages written\n";
+    } else if (info->parsed()) {
+      print_info(load(file));
     } else if (json_cmd->parsed()) {
       const auto r = load(file);
       std::size_t n = 0;
