@@ -7,6 +7,7 @@
 
 #include "controller/control_law_factory.h"
 #include "supervisor/mode.h"
+#include "services/topics/command_source.h"
 
 namespace ehs::dashboard {
 namespace {
@@ -246,11 +247,8 @@ std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi)
   }
   if (snap.command) {
     out += "u " + fmt("%+7.3f", snap.command->u_ma()) + " mA" +
-           (snap.command->limited() ? " (limited)" : "") +
-           (snap.command->source() == static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE)
-                ? "  [safe state]"
-                : "") +
-           "\n";
+           (snap.command->limited() ? " (limited)" : "") + "  [" +
+           services::command_source_name(snap.command->source()) + "]\n";
   }
   if (snap.sensor) {
     out += "p1 " + fmt("%.3f", snap.sensor->p1() * kMpaPerPa) + " MPa   p2 " +
@@ -275,7 +273,10 @@ std::string watch_json(const Snapshot& snap) {
     out += ",\"x1\":" + num(snap.sensor->x1()) + ",\"p1\":" + num(snap.sensor->p1()) +
            ",\"p2\":" + num(snap.sensor->p2());
   }
-  if (snap.command) out += ",\"u_ma\":" + num(snap.command->u_ma());
+  if (snap.command) {
+    out += ",\"u_ma\":" + num(snap.command->u_ma()) + ",\"source\":" +
+           json_string(services::command_source_name(snap.command->source()));
+  }
   out += ",\"timing\":[";
   bool first = true;
   for (const auto& [key, s] : snap.stats) {

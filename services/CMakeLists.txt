@@ -36,12 +36,20 @@ add_library(ehs_rig_nodes STATIC
 target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_controller
   ehs_supervisor PRIVATE ehs_warnings)
 
-# --- DDS: participant and typed endpoints, the shared service shell, run records.
+# --- DDS: participant and typed endpoints, the application skeleton (app/service_main.h), run records.
 add_library(ehs_rig_dds STATIC
   pubsub/dds_participant.cpp
   pubsub/qos_mismatch.cpp
-  app/service_shell.cpp
+  app/cut_off.cpp
+  app/health_file.cpp
+  app/log_line.cpp
+  app/realtime_priority.cpp
+  app/service_config.cpp
   app/service_loop.cpp
+  app/service_main.cpp
+  app/service_options.cpp
+  app/service_reporter.cpp
+  app/stop_signal.cpp
   app/trace_files.cpp)
 target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_topic_pubsub fastrtps CLI11::CLI11
   Threads::Threads PRIVATE ehs_warnings)
@@ -53,8 +61,14 @@ foreach(svc plant filter controller supervisor)
 endforeach()
 
 # --- The launcher: ehs-rig run / table1.
-add_library(ehs_rig_launcher STATIC launcher/child_process.cpp launcher/rig_runner.cpp
-  launcher/run_guardian.cpp launcher/stale_shm.cpp)
+add_library(ehs_rig_launcher STATIC
+  launcher/child_process.cpp
+  launcher/launcher_reports.cpp
+  launcher/rig_processes.cpp
+  launcher/rig_runner.cpp
+  launcher/run_guardian.cpp
+  launcher/run_records.cpp
+  launcher/stale_shm.cpp)
 target_link_libraries(ehs_rig_launcher PUBLIC ehs_rig_dds ehs_sim_core PRIVATE ehs_warnings)
 add_executable(ehs-rig main/ehs_rig_main.cpp)
 target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)

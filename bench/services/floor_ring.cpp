@@ -25,7 +25,11 @@
 #include <thread>
 
 #include "services/app/rig_config.h"
-#include "services/app/service_shell.h"
+#include "services/app/exit_codes.h"
+#include "services/app/log_line.h"
+#include "services/app/realtime_priority.h"
+#include "services/app/service_main.h"
+#include "services/app/stop_signal.h"
 #include "services/nodes/loop_settings.h"
 #include "services/pubsub/dds_participant.h"
 #include "services/timing/topic_monitor.h"
@@ -258,9 +262,10 @@ int main(int argc, char** argv) {
                  "floor_ring: unknown role \"%s\"\n", role.c_str());
     return ehs::services::kExitConfig;
   }
-  return ehs::services::service_main(
-      service, argc - 1, argv + 1, false, false,
-      [&role](const ehs::services::ServiceOptions& o, const ehs::services::ServiceConfig& c) {
-        return ehs::services::run_role(role, o, c);
-      });
+  ehs::services::ServiceProgram p;
+  p.name = service;
+  p.run = [&role](const ehs::services::ServiceOptions& o, const ehs::services::ServiceConfig& c) {
+    return ehs::services::run_role(role, o, c);
+  };
+  return ehs::services::service_main(p, argc - 1, argv + 1);
 }

@@ -69,7 +69,7 @@ class BackgroundRowWriter {
 
  private:
   void run() {
-    // The thread inherits the loop's SCHED_FIFO (services/app/service_shell.cpp):
+    // The thread inherits the loop's SCHED_FIFO (services/app/realtime_priority.h):
     // formatting must never compete with the loop, so it runs at normal priority.
     sched_param normal{};
     normal.sched_priority = 0;

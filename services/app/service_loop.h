@@ -1,7 +1,7 @@
 #pragma once
-// The run and deactivate phases the loop services (ehs-filter,
-// ehs-controller, ehs-supervisor) share: between activate and deactivate the
-// loop asserts liveliness, gives up when an input never delivered
+// The run and deactivate phases every rig service shares (service_main.h):
+// between activate and deactivate the loop asserts liveliness, ends when the
+// program says it is done, gives up when an input never delivered
 // (startup_timeout_s) or the service was cut off (exit_when_cut_off_s), and
 // publishes timing statistics every stats_period_s; the deactivate report
 // maps how the loop ended to the lifecycle state and the exit code.
@@ -11,33 +11,49 @@
 #include <functional>
 #include <string>
 
-#include "services/app/service_shell.h"
+#include "services/app/cut_off.h"
+#include "services/app/service_config.h"
+#include "services/app/service_options.h"
+#include "services/app/service_reporter.h"
 #include "services/pubsub/dds_participant.h"
 
 namespace ehs::services {
 
-enum class LoopEnd { kStopped, kStartupTimeout, kCutOff };
+// Calls body(now_ns, tick) at start + tick * period for tick = 0, 1, 2, ...;
+// after an overrun the missed ticks are skipped (tick jumps to the current
+// period), never burst. Until a stop signal, the wall-clock limit (duration_s
+// > 0), or body returning false. Returns true when stopped from outside.
+bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
+                       const std::function<bool(std::int64_t now_ns, std::uint64_t tick)>& body);
+
+enum class LoopEnd { kStopped, kFinished, kStartupTimeout, kCutOff };
 
 struct ServiceLoopHooks {
   // True once every input delivered its first sample.
   std::function<bool()> received_any;
-  // Every period, after the checks (optional).
-  std::function<void(std::int64_t now_ns)> poll;
-  // Every stats_period_s: publish the periodic (non-final) statistics.
+  // The program's own end (the scenario is over, the recording failed); optional.
+  std::function<bool()> finished;
+  // Every period, after the checks (optional); tick as run_until_stopped's.
+  std::function<void(std::int64_t now_ns, std::uint64_t tick)> poll;
+  // Every stats_period_s: publish the periodic (non-final) statistics (optional).
   std::function<void(std::int64_t now_ns)> publish_stats;
+  // When the start-up timeout started (activation); 0 = when the loop starts.
+  std::int64_t activated_ns = 0;
 };
 
-// Runs until a stop signal, --duration, the start-up timeout or a cut-off.
+// Runs until a stop signal, --duration, the program's end, the start-up
+// timeout or a cut-off.
 LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const ServiceConfig& c,
                          CutOffWatch& cut_off, std::chrono::nanoseconds period,
                          const ServiceLoopHooks& hooks);
 
 // Deactivate's last word, after the final statistics went out: FAILED with
-// why (naming `inputs` on a start-up timeout) or INACTIVE with `detail`;
-// logs `final_stats` unless the service timed out. Returns the exit code.
+// why (naming `inputs`, then `waiting`, on a start-up timeout), FINISHED or
+// INACTIVE with `detail`; logs `final_stats` unless the service timed out.
+// Returns the exit code.
 int finish_service(const char* service, ServiceReporter& report, LoopEnd end,
                    const std::string& inputs, const ServiceConfig& c,
                    const msg::TimingStats& final_stats, const CutOffWatch& cut_off,
-                   const std::string& detail);
+                   const std::string& detail, const std::string& waiting = "");
 
 }  // namespace ehs::services

@@ -20,13 +20,14 @@
 #include "idl/ehs_topics.h"
 #include "run/loop_sample.h"
 #include "run/tracking_metrics.h"
+#include "services/launcher/run_records.h"
 
 namespace ehs::services {
 
 // ehs-rig's exit status when every process ran to its end but the
 // supervisor's run ended with a latched fault (FAULT or ESTOP): the result is
 // not a tracking run (docs/distributed-rig.md, exit codes). 0-5 are the
-// services' codes (service_shell.h).
+// services' codes (services/app/exit_codes.h).
 inline constexpr int kExitRunFaulted = 6;
 
 class RigFailure : public std::runtime_error {
@@ -71,18 +72,6 @@ struct RigRunResult {
 };
 
 RigRunResult run_rig(const RigRunRequest& request);
-
-// Bytes ehs-rig holds per plant sample when a run ends: both run records
-// read back and the joined samples are in memory at once.
-std::uint64_t rig_bytes_per_sample();
-// This machine's physical memory, bytes.
-std::uint64_t physical_memory_bytes();
-// Refuses a scenario whose samples would not fit in memory_bytes when the
-// run ends (config::ConfigError on `file`, field duration_s, naming the
-// number of samples and the longest duration that fits), before any
-// process starts: not a std::bad_alloc after the whole run.
-void check_run_fits_in_memory(const config::Scenario& scenario, const std::string& file,
-                              std::uint64_t memory_bytes);
 
 // The timing lines a service logged when it stopped ("<service>: <topic> @
 // <service>: ..."), without the "<service>: " prefix; none for a missing file.

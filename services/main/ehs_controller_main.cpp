@@ -17,9 +17,11 @@
 #include <string>
 #include <vector>
 
+#include "services/app/log_line.h"
+#include "services/app/realtime_priority.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_loop.h"
-#include "services/app/service_shell.h"
+#include "services/app/service_main.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/controller_node.h"
 #include "services/timing/topic_monitor.h"
@@ -32,41 +34,17 @@ namespace {
 constexpr const char* kName = topics::kServiceController;
 constexpr std::chrono::milliseconds kPoll{10};
 
-// Test-only fault injection, taken out of argv before the common parser.
+// Test-only fault injection (--inject-nan-at-s T, --inject-u-ma-at-s T U).
 struct Injection {
   double at_s = 0;
   double u_ma = 0;
 };
-std::optional<Injection> g_injection;  // NOLINT: set once in main
 
-// Removes "--inject-nan-at-s T" / "--inject-u-ma-at-s T U"; false on a bad value.
-bool take_injection(std::vector<char*>& args) {
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string a = args[i];
-    const bool nan = a == "--inject-nan-at-s";
-    const bool value = a == "--inject-u-ma-at-s";
-    if (!nan && !value) continue;
-    const std::size_t n = nan ? 1 : 2;
-    if (i + n >= args.size()) return false;
-    try {
-      Injection inj;
-      inj.at_s = std::stod(args[i + 1]);
-      inj.u_ma = nan ? std::numeric_limits<double>::quiet_NaN() : std::stod(args[i + 2]);
-      g_injection = inj;
-    } catch (const std::exception&) {
-      return false;
-    }
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i),
-               args.begin() + static_cast<std::ptrdiff_t>(i + n + 1));
-    return true;
-  }
-  return true;
-}
-
-int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
+int run_controller(const ServiceOptions& o, const ServiceConfig& c,
+                   const std::optional<Injection>& injection) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
-  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
-  ServiceReporter report(dds, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
+  ServiceReporter report(dds, kName, o.health_file);
   auto out = dds.publisher<msg::ValveRequest>(topics::kValveRequest, TopicKind::kLoopRequest);
   ControllerNode node(c.scenario, c.settings, control::parse_law(o.law), *out);  // CLI-checked
   // Queued as each request goes out and written by a thread of its own:
@@ -76,10 +54,10 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
     trace = std::make_unique<QueuedControllerTrace>(o.trace_out);
     node.set_trace_sink([&trace](const ControllerTraceRow& r) { trace->append(r); });
   }
-  if (g_injection) {
-    node.inject_request_fault(g_injection->at_s, g_injection->u_ma);
-    log_line(kName, "TEST FAULT INJECTION: requests carry " + std::to_string(g_injection->u_ma) +
-                        " mA from t=" + std::to_string(g_injection->at_s) + " s");
+  if (injection) {
+    node.inject_request_fault(injection->at_s, injection->u_ma);
+    log_line(kName, "TEST FAULT INJECTION: requests carry " + std::to_string(injection->u_ma) +
+                        " mA from t=" + std::to_string(injection->at_s) + " s");
   }
   auto status = dds.subscribe<msg::SupervisorStatus>(
       topics::kSupervisorStatus, TopicKind::kState,
@@ -113,13 +91,27 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c) {
 }  // namespace ehs::services
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
-  if (!ehs::services::take_injection(args)) {
-    ehs::services::log_line(ehs::services::kName,
-                            "usage: --inject-nan-at-s T | --inject-u-ma-at-s T U (numbers)");
-    return ehs::services::kExitConfig;
-  }
-  return ehs::services::service_main(ehs::services::topics::kServiceController,
-                                     static_cast<int>(args.size()), args.data(), true, true,
-                                     ehs::services::run_controller);
+  namespace svc = ehs::services;
+  double nan_at_s = 0;
+  std::vector<double> u_at;  // T, U
+  CLI::Option* nan = nullptr;
+  svc::ServiceProgram p;
+  p.name = svc::topics::kServiceController;
+  p.options.trace = true;
+  p.options.law = true;
+  p.add_options = [&](CLI::App& app) {
+    nan = app.add_option("--inject-nan-at-s", nan_at_s,
+                               "Tests only: from plant time T every request carries NaN");
+    auto* value = app.add_option("--inject-u-ma-at-s", u_at,
+                                 "Tests only: from plant time T every request carries U mA")
+                      ->expected(2);
+    nan->excludes(value);
+  };
+  p.run = [&](const svc::ServiceOptions& o, const svc::ServiceConfig& c) {
+    std::optional<svc::Injection> injection;
+    if (nan->count() > 0) injection = svc::Injection{nan_at_s, std::numeric_limits<double>::quiet_NaN()};
+    if (u_at.size() == 2) injection = svc::Injection{u_at[0], u_at[1]};
+    return svc::run_controller(o, c, injection);
+  };
+  return svc::service_main(p, argc, argv);
 }

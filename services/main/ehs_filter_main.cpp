@@ -5,9 +5,10 @@
 
 #include <chrono>
 
+#include "services/app/realtime_priority.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_loop.h"
-#include "services/app/service_shell.h"
+#include "services/app/service_main.h"
 #include "services/nodes/filter_node.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
@@ -21,8 +22,8 @@ constexpr std::chrono::milliseconds kPoll{10};
 
 int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
-  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
-  ServiceReporter report(dds, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
+  ServiceReporter report(dds, kName, o.health_file);
   auto out = dds.publisher<msg::FilteredState>(topics::kFilteredState, TopicKind::kLoop);
   FilterNode node(c.scenario, c.settings, *out);
   ReaderEvents ev;
@@ -52,6 +53,8 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
 }  // namespace ehs::services
 
 int main(int argc, char** argv) {
-  return ehs::services::service_main(ehs::services::topics::kServiceFilter, argc, argv, false,
-                                     false, ehs::services::run_filter);
+  ehs::services::ServiceProgram p;
+  p.name = ehs::services::topics::kServiceFilter;
+  p.run = ehs::services::run_filter;
+  return ehs::services::service_main(p, argc, argv);
 }

@@ -29,9 +29,12 @@
 #include "recording/flush_policy.h"
 #include "recording/recording_error.h"
 #include "recording/run_writer.h"
+#include "services/app/exit_codes.h"
+#include "services/app/log_line.h"
+#include "services/app/realtime_priority.h"
 #include "services/app/rig_config.h"
-#include "services/app/cpu_affinity.h"
-#include "services/app/service_shell.h"
+#include "services/app/service_loop.h"
+#include "services/app/service_main.h"
 #include "services/recorder/recorder_node.h"
 #include "services/recorder/recorder_status.h"
 #include "services/recorder/rig_header.h"
@@ -72,12 +75,10 @@ std::string wire_bytes(const M& m) {
 int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const RecorderOptions& ro,
                  recording::RunWriter& writer) {
   recorder::RecorderNode node(writer);
-  // The recorder joins on its own transport (ehs_rig.proto, recorder_transport).
-  config::RigConfig rig = c.rig;
-  rig.set_transport(c.rig.recorder_transport());
-  DdsParticipant dds(rig, c.qos_file, kName);
-  raise_loop_thread_priority(rig, kName);  // before the readers (service_shell.h)
-  ServiceReporter report(dds, kName);
+  // c.rig carries the recorder's own transport (configure_recorder).
+  DdsParticipant dds(c.rig, c.qos_file, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
+  ServiceReporter report(dds, kName, o.health_file);
   std::vector<std::unique_ptr<Subscription>> subs;
   // Matched writers per loop topic (DDS threads write, the loop below reads).
   std::array<std::atomic<int>, recorder::kLoopTopics> loop_writers{};
@@ -123,25 +124,31 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   report_matched();
   log_line(kName, "recording to " + ro.out);
 
+  // run: the recorder waits for the rig as long as it takes (no start-up
+  // timeout, no cut-off) and ends on a stop, --duration or a failed write.
   const std::int64_t flush_ns = to_ns(ro.flush_period_s);
   std::int64_t next_flush = wall_clock_ns() + flush_ns;
-  bool failed = false;
-  run_until_stopped(kPoll, o.duration_s, [&](std::int64_t now) {
+  CutOffWatch no_cut_off(config::RigTiming(), kName);
+  ServiceLoopHooks hooks;
+  hooks.received_any = [] { return true; };
+  hooks.finished = [&node] { return node.counts().failed > 0; };
+  hooks.poll = [&](std::int64_t now, std::uint64_t) {
     report_matched();
     if (now >= next_flush) {
       node.flush();
       next_flush = now + flush_ns;
     }
-    failed = node.counts().failed > 0;
-    return !failed;
-  });
-  subs.clear();  // no handler runs after this
+  };
+  run_service_loop(dds, o, c, no_cut_off, kPoll, hooks);
+
+  // deactivate: no handler runs after the readers go; the file is closed.
+  subs.clear();
   node.close();
   const recorder::RecorderCounts n = node.counts();
   const std::string summary = std::to_string(n.messages) + " messages written to " + ro.out +
                               (n.failed ? ", " + std::to_string(n.failed) + " failed" : "");
   log_line(kName, summary);
-  if (failed || n.failed > 0) {
+  if (n.failed > 0) {
     const std::string what = "recording failed: " + node.first_error();
     log_line(kName, what);
     report.state(msg::LIFECYCLE_FAILED, what.substr(0, 255));
@@ -151,71 +158,62 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
   return kExitOk;
 }
 
+// The recorder's own configure step: the flush policy, the file itself (its
+// header names the rig as configured), then its own transport to run with.
+std::unique_ptr<recording::RunWriter> configure_recorder(const ServiceOptions& o,
+                                                         ServiceConfig& c, RecorderOptions& ro) {
+  ro.flush.validate();
+  if (!(ro.flush_period_s > 0) || !std::isfinite(ro.flush_period_s)) {
+    throw std::invalid_argument("--flush-period must be a positive number of seconds, not " +
+                                std::to_string(ro.flush_period_s));
+  }
+  recorder::RigRunInfo info;
+  info.software_version = EHS_VERSION;
+  info.start_time_unix_ns = wall_clock_ns();
+  info.law = o.law;
+  info.gains_preset = o.gains;
+  info.label = ro.label;
+  recording::mcap::WriterOptions wo;
+  wo.flush = ro.flush;
+  wo.compression = ro.compression == "none" ? recording::mcap::Compression::kNone
+                                            : recording::mcap::Compression::kZstd;
+  auto writer = std::make_unique<recording::RunWriter>(
+      ro.out, recorder::rig_run_info(c.scenario, c.rig, info),
+      recording::parameter_set(c.scenario, o.law),
+      recorder::rig_files(c.scenario, c.rig), wo);
+  c.rig.set_transport(c.rig.recorder_transport());  // ehs_rig.proto, recorder_transport
+  return writer;
+}
+
 }  // namespace
 }  // namespace ehs::services
 
 int main(int argc, char** argv) {
   namespace svc = ehs::services;
-  CLI::App app{"ehs-recorder: records every topic of the distributed EHS rig (docs/recording.md)"};
-  svc::ServiceOptions o;
   svc::RecorderOptions ro;
-  svc::add_service_options(app, o, false, true);
-  app.add_option("--out", ro.out, "Recording to write (created or truncated)")->required();
-  app.add_option("--label", ro.label, "Name of the run in reports and plot legends");
-  app.add_option("--flush-records", ro.flush.max_records,
-                 "Close the chunk after this many messages")->capture_default_str();
-  app.add_option("--flush-sample-time", ro.flush.max_sample_time_s,
-                 "Close the chunk once it spans this much log time, s")->capture_default_str();
-  app.add_option("--flush-period", ro.flush_period_s,
-                 "Flush at least this often in wall-clock time, s")->capture_default_str();
-  app.add_flag("--fsync", ro.flush.sync_to_disk, "fsync after every flush (power loss)");
-  app.add_option("--compression", ro.compression, "Chunk compression")
-      ->check(CLI::IsMember({"zstd", "none"}))
-      ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  svc::install_stop_signals();
-
-  // configure: every check, and the file itself, before joining the domain.
-  svc::ServiceConfig c;
   std::unique_ptr<ehs::recording::RunWriter> writer;
-  try {
-    c = svc::configure_service(o);
-    // Before any thread exists (all inherit it), and before the file is created.
-    const std::string pinned = svc::apply_cpu_affinity(c.rig, svc::kName);
-    if (!pinned.empty()) throw std::invalid_argument(pinned);
-    ro.flush.validate();
-    if (!(ro.flush_period_s > 0) || !std::isfinite(ro.flush_period_s)) {
-      throw std::invalid_argument("--flush-period must be a positive number of seconds, not " +
-                                  std::to_string(ro.flush_period_s));
-    }
-    ehs::services::recorder::RigRunInfo info;
-    info.software_version = EHS_VERSION;
-    info.start_time_unix_ns = svc::wall_clock_ns();
-    info.law = o.law;
-    info.gains_preset = o.gains;
-    info.label = ro.label;
-    ehs::recording::mcap::WriterOptions wo;
-    wo.flush = ro.flush;
-    wo.compression = ro.compression == "none" ? ehs::recording::mcap::Compression::kNone
-                                              : ehs::recording::mcap::Compression::kZstd;
-    writer = std::make_unique<ehs::recording::RunWriter>(
-        ro.out, ehs::services::recorder::rig_run_info(c.scenario, c.rig, info),
-        ehs::recording::parameter_set(c.scenario, o.law),
-        ehs::services::recorder::rig_files(c.scenario, c.rig), wo);
-  } catch (const std::exception& e) {
-    svc::log_line(svc::kName, std::string("configuration error: ") + e.what());
-    return svc::kExitConfig;
-  }
-  try {
-    ehs::config::RigConfig own = c.rig;  // its own transport (recorder_transport)
-    own.set_transport(c.rig.recorder_transport());
-    svc::apply_realtime_priority(own, svc::kName);
+  svc::ServiceProgram p;
+  p.name = svc::kName;
+  p.options.law = true;
+  p.add_options = [&ro](CLI::App& app) {
+    app.add_option("--out", ro.out, "Recording to write (created or truncated)")->required();
+    app.add_option("--label", ro.label, "Name of the run in reports and plot legends");
+    app.add_option("--flush-records", ro.flush.max_records,
+                   "Close the chunk after this many messages")->capture_default_str();
+    app.add_option("--flush-sample-time", ro.flush.max_sample_time_s,
+                   "Close the chunk once it spans this much log time, s")->capture_default_str();
+    app.add_option("--flush-period", ro.flush_period_s,
+                   "Flush at least this often in wall-clock time, s")->capture_default_str();
+    app.add_flag("--fsync", ro.flush.sync_to_disk, "fsync after every flush (power loss)");
+    app.add_option("--compression", ro.compression, "Chunk compression")
+        ->check(CLI::IsMember({"zstd", "none"}))
+        ->capture_default_str();
+  };
+  p.configure = [&](const svc::ServiceOptions& o, svc::ServiceConfig& c) {
+    writer = svc::configure_recorder(o, c, ro);
+  };
+  p.run = [&](const svc::ServiceOptions& o, const svc::ServiceConfig& c) {
     return svc::run_recorder(o, c, ro, *writer);
-  } catch (const svc::DdsError& e) {
-    svc::log_line(svc::kName, std::string("DDS: ") + e.what());
-    return svc::kExitMiddleware;
-  } catch (const std::exception& e) {
-    svc::log_line(svc::kName, e.what());
-    return svc::kExitFailure;
-  }
+  };
+  return svc::service_main(p, argc, argv);
 }

@@ -35,7 +35,8 @@
 #include "services/app/cli_checks.h"
 #include "services/app/cpu_affinity.h"
 #include "services/app/rig_config.h"
-#include "services/app/service_shell.h"
+#include "services/app/exit_codes.h"
+#include "services/app/service_config.h"
 #include "services/launcher/rig_runner.h"
 #include "services/launcher/run_guardian.h"
 #include "services/launcher/stale_shm.h"
@@ -133,24 +134,19 @@ int main(int argc, char** argv) {
   // in the middle of a run: writes fail instead, the run ends cleanly.
   std::signal(SIGPIPE, SIG_IGN);
 
-  // Configure: everything is validated before any process starts.
+  // Configure: everything is validated before any process starts, by the
+  // services' own configure step (services/app/service_config.h).
   ehs::config::RigConfig rig;
   std::string qos_file;
+  std::string rig_path;
   try {
-    rig = svc::load_rig_config(rig_file);
-    if (domain >= 0) {
-      rig.set_domain_id(static_cast<std::uint32_t>(domain));
-      svc::validate_rig_config(rig, "--domain");
-    }
+    svc::RigSetup setup = svc::configure_rig(rig_file, domain, qos);
     // Every service starts on this machine: its CPUs must be here.
-    const std::string pinned = svc::unavailable_affinity_cpu(rig);
+    const std::string pinned = svc::unavailable_affinity_cpu(setup.rig);
     if (!pinned.empty()) throw ehs::config::ConfigError(rig_file, 0, "cpu_affinity", pinned);
-    if (!qos.empty()) rig.set_qos_profile_file(qos);
-    qos_file = ehs::config::resolve_config_path(rig.qos_profile_file());
-    if (access(qos_file.c_str(), R_OK) != 0) {
-      throw ehs::config::ConfigError(qos_file, 0, "qos_profile_file",
-                                     "cannot read the QoS profile file");
-    }
+    rig = std::move(setup.rig);
+    qos_file = std::move(setup.qos_file);
+    rig_path = std::move(setup.rig_path);
   } catch (const ehs::config::ConfigError& e) {
     std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
     return svc::kExitConfig;
@@ -185,10 +181,8 @@ int main(int argc, char** argv) {
     if (run->parsed()) {
       svc::RigRunRequest req;
       try {
-        req.scenario = ehs::config::load_scenario(scenario_file);
-        ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &req.scenario);
-        if (noise) req.scenario.mutable_sensor()->set_noise_enabled(true);
-        svc::check_rig_against_scenario(rig, req.scenario, rig_file);
+        req.scenario = svc::configure_scenario(scenario_file, gains, noise);
+        svc::check_rig_against_scenario(rig, req.scenario, rig_path);
         svc::check_run_fits_in_memory(req.scenario, scenario_file, svc::physical_memory_bytes());
       } catch (const ehs::config::ConfigError& e) {
         std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";

@@ -8,9 +8,11 @@
 
 #include <chrono>
 
+#include "services/app/log_line.h"
+#include "services/app/realtime_priority.h"
 #include "services/app/rig_config.h"
 #include "services/app/service_loop.h"
-#include "services/app/service_shell.h"
+#include "services/app/service_main.h"
 #include "services/nodes/supervisor_node.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
@@ -27,8 +29,8 @@ constexpr std::int64_t kStatusPeriodNs = 100'000'000;
 
 int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
-  raise_loop_thread_priority(c.rig, kName);  // before the readers (service_shell.h)
-  ServiceReporter report(dds, kName);
+  raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
+  ServiceReporter report(dds, kName, o.health_file);
   auto commands = dds.publisher<msg::ValveCommand>(topics::kValveCommand, TopicKind::kLoop);
   auto status = dds.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus, TopicKind::kState);
   auto acks = dds.publisher<msg::ModeAck>(topics::kModeAck, TopicKind::kState);
@@ -62,7 +64,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   supervisor::Mode logged_mode = supervisor::Mode::kInit;
   ServiceLoopHooks hooks;
   hooks.received_any = [&node] { return node.received_any(); };
-  hooks.poll = [&](std::int64_t now) {
+  hooks.poll = [&](std::int64_t now, std::uint64_t) {
     node.poll(now);
     const bool safe = node.safe_state();
     const supervisor::Mode mode = node.mode();
@@ -105,6 +107,8 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
 }  // namespace ehs::services
 
 int main(int argc, char** argv) {
-  return ehs::services::service_main(ehs::services::topics::kServiceSupervisor, argc, argv, false,
-                                     false, ehs::services::run_supervisor);
+  ehs::services::ServiceProgram p;
+  p.name = ehs::services::topics::kServiceSupervisor;
+  p.run = ehs::services::run_supervisor;
+  return ehs::services::service_main(p, argc, argv);
 }

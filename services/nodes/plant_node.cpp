@@ -133,7 +133,7 @@ void PlantNode::tick(std::uint64_t due_k, std::int64_t now_ns) {
     }
     const bool driver_null = !command_alive_ || consecutive_held_ > settings_.max_held_commands;
     const double u = driver_null ? 0.0 : held_u_ma_;
-    const std::uint32_t source = driver_null ? msg::COMMAND_SAFE_STATE : held_source_;
+    const std::uint32_t source = driver_null ? msg::COMMAND_SAFE_NULL : held_source_;
     // Only the last of the periods is published; the others are skipped.
     step_with(u, source, fresh, i == 0);
   }

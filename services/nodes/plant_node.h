@@ -91,7 +91,7 @@ class PlantNode {
   std::int64_t last_publish_ns_ = 0;
   std::optional<msg::ValveCommand> newest_;  // real time: newest valid command
   double held_u_ma_ = 0.0;
-  std::uint32_t held_source_ = msg::COMMAND_SAFE_STATE;
+  std::uint32_t held_source_ = msg::COMMAND_SAFE_NULL;
   std::optional<std::uint64_t> applied_seq_;  // seq of the command held
   std::uint32_t consecutive_held_ = 0;        // periods without a fresh command
   bool command_alive_ = true;

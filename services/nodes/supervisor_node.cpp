@@ -1,5 +1,6 @@
 #include "services/nodes/supervisor_node.h"
 
+#include "services/topics/command_source.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
 
@@ -26,12 +27,6 @@ msg::SampleStamp to_msg(const supervisor::LoopStamp& s, std::int64_t publish_ns)
   return m;
 }
 
-msg::CommandSource to_msg_source(supervisor::CommandSource s) {
-  return s == supervisor::CommandSource::kRequest || s == supervisor::CommandSource::kHeldRequest
-             ? msg::COMMAND_FROM_REQUEST
-             : msg::COMMAND_SAFE_STATE;
-}
-
 // The controller's law when its first request names none the IDL knows.
 std::string default_law(const config::Scenario& scenario) {
   const std::string& initial = scenario.supervisor().initial_law();
@@ -56,7 +51,7 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
 
 void SupervisorNode::command(const supervisor::RigValveCommand& c, std::int64_t now_ns) {
   msg::ValveCommand m =
-      make_command(c.u_ma, c.requested_u_ma, to_msg_source(c.source), to_msg(c.stamp, now_ns));
+      make_command(c.u_ma, c.requested_u_ma, to_msg(c.source), to_msg(c.stamp, now_ns));
   m.limited(c.limited);
   commands_.publish(m);
 }

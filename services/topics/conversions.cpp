@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "services/topics/command_source.h"
+
 namespace ehs::services {
 namespace {
 
@@ -118,7 +120,7 @@ msg::ValveCommand make_command(double u_ma, double requested_u_ma, msg::CommandS
   m.u_ma(u_ma);
   m.requested_u_ma(requested_u_ma);
   // Exact comparison on purpose: any change made by a limit counts.
-  m.limited(source == msg::COMMAND_FROM_REQUEST && u_ma != requested_u_ma);
+  m.limited(is_request_source(source) && u_ma != requested_u_ma);
   m.source(static_cast<std::uint32_t>(source));
   return m;
 }

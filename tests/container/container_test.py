@@ -70,8 +70,10 @@ KILL_SCENARIO_S = 40
 # with every process alive; at 1000 the 0.5 s liveliness lease of the
 # container rig file is what catches a dead or cut-off controller.
 MISSES_TO_FAULT = 1000
-SOURCE_REQUEST = 0           # idl/ehs_topics.idl CommandSource
-SOURCE_SAFE = 1
+# idl/ehs_topics.idl CommandSource (services/topics/command_source.h)
+SOURCE_REQUEST = 1
+SOURCE_HELD_REQUEST = 2
+SOURCE_SAFE_NULL = 3
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
 REALTIME_RIG = "rig/realtime_udp_container.pbtxt"
 
@@ -387,7 +389,7 @@ def test_nominal(args):
 
 def sources_after(plant, k):
     """Counts of command sources in the plant's record from sample k on."""
-    out = {SOURCE_REQUEST: 0, SOURCE_SAFE: 0}
+    out = {SOURCE_REQUEST: 0, SOURCE_SAFE_NULL: 0}
     for r in plant:
         if int(r["k"]) >= k:
             out[int(r["source"])] = out.get(int(r["source"]), 0) + 1
@@ -446,7 +448,7 @@ def test_kill_controller(args):
                  lambda: rig.health("supervisor") == "unhealthy", FAULT_SEEN_TIMEOUT_S)
         plant = finish_and_read(rig)
         tail = plant[-100:]
-        if any(int(r["source"]) != SOURCE_SAFE or float(r["u"]) != 0.0 for r in tail):
+        if any(int(r["source"]) != SOURCE_SAFE_NULL or float(r["u"]) != 0.0 for r in tail):
             raise h.Failure("plant's last 100 commands are not the null safe command")
         h.log("plant held on the null safe command to the end (%d samples)" % len(plant))
 
@@ -560,7 +562,8 @@ def test_restart(args):
                             "the supervisor crash?" % (MIN_SUPERVISOR_GAP, before["last_sample_seq"]))
         window = [r for r in plant if gap <= int(r["k"]) <= k_standby]
         fresh = [r for r in window if r["fresh"] == "1"]
-        from_request = [r for r in fresh if int(r["source"]) == SOURCE_REQUEST]
+        from_request = [r for r in fresh
+                        if int(r["source"]) in (SOURCE_REQUEST, SOURCE_HELD_REQUEST)]
         h.log("samples %d-%d (supervisor gone, then STANDBY): %d commands answered, %d from "
               "requests" % (gap, k_standby, len(fresh), len(from_request)))
         if from_request:

@@ -1,5 +1,6 @@
 // ehsctl's text and JSON: what a person and a script read.
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -63,6 +64,35 @@ TEST(DashboardView, WatchHasAnAnsiAndAPlainForm) {
   const std::string ansi = watch_text(snap, trend, true);
   EXPECT_EQ(ansi.rfind("\x1b[H\x1b[2J", 0), 0u);
   EXPECT_NE(watch_json(snap).find("\"late\":2"), std::string::npos);
+}
+
+// Each of the supervisor's five command sources is shown by its name: a
+// position-hold current is not "valve null", a held request is not fresh.
+TEST(DashboardView, WatchNamesTheCommandSource) {
+  const std::pair<msg::CommandSource, const char*> sources[] = {
+      {msg::COMMAND_IDLE, "[idle]"},
+      {msg::COMMAND_FROM_REQUEST, "[request]"},
+      {msg::COMMAND_HELD_REQUEST, "[held request]"},
+      {msg::COMMAND_SAFE_NULL, "[safe state: valve null]"},
+      {msg::COMMAND_POSITION_HOLD, "[safe state: position hold]"},
+  };
+  for (const auto& [source, shown] : sources) {
+    Snapshot snap;
+    msg::ValveCommand c;
+    c.u_ma(1.25);
+    c.source(static_cast<std::uint32_t>(source));
+    snap.command = c;
+    const std::string plain = watch_text(snap, ErrorTrend(4), false);
+    EXPECT_NE(plain.find(std::string("u  +1.250 mA  ") + shown), std::string::npos) << plain;
+    const std::string json = watch_json(snap);
+    const std::string name = std::string(shown).substr(1, std::string(shown).size() - 2);
+    EXPECT_NE(json.find("\"source\":\"" + name + "\""), std::string::npos) << json;
+  }
+  Snapshot bad;
+  msg::ValveCommand c;
+  c.source(9);
+  bad.command = c;
+  EXPECT_NE(watch_text(bad, ErrorTrend(4), false).find("[unknown source 9]"), std::string::npos);
 }
 
 }  // namespace

@@ -182,7 +182,7 @@ TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatch
   EXPECT_TRUE(has(o, "controller lost")) << o.text;
   EXPECT_EQ(ctl({"start"}).exit_code, 3);
   const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
-  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE);
+  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_NULL);
   std::size_t first_safe = trace.size();
   std::size_t last_fresh = 0;
   for (std::size_t k = 0; k < trace.size(); ++k) {

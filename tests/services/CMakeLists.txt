@@ -41,7 +41,7 @@ ehs_add_test(services_trace_files_test
   LIBS ehs_rig_dds
   LABELS unit)
 
-# The services' two-step real-time scheduling (service_shell.h).
+# The services' two-step real-time scheduling (services/app/realtime_priority.h).
 ehs_add_test(services_priority_test
   SOURCES service_priority_test.cpp
   LIBS ehs_rig_dds

@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include <gtest/gtest.h>
+
+#include "services/topics/command_source.h"
 
 namespace ehs::services {
 namespace {
@@ -87,9 +90,31 @@ TEST(Conversions, ValveRequestCarriesTelemetryAndReference) {
 TEST(Conversions, CommandIsLimitedOnlyWhenTheRequestWasChanged) {
   EXPECT_FALSE(make_command(2.0, 2.0, msg::COMMAND_FROM_REQUEST, {}).limited());
   EXPECT_TRUE(make_command(10.0, 12.0, msg::COMMAND_FROM_REQUEST, {}).limited());
-  const msg::ValveCommand safe = make_command(0.0, 0.0, msg::COMMAND_SAFE_STATE, {});
+  const msg::ValveCommand safe = make_command(0.0, 0.0, msg::COMMAND_SAFE_NULL, {});
   EXPECT_FALSE(safe.limited());
-  EXPECT_EQ(safe.source(), static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE));
+  EXPECT_EQ(safe.source(), static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL));
+}
+
+// The supervisor's five sources reach the wire one to one, and back.
+TEST(CommandSource, EverySupervisorSourceHasItsOwnWireValue) {
+  using supervisor::CommandSource;
+  const CommandSource all[] = {CommandSource::kIdle, CommandSource::kRequest,
+                               CommandSource::kHeldRequest, CommandSource::kSafeNull,
+                               CommandSource::kPositionHold};
+  std::set<std::uint32_t> seen;
+  for (CommandSource s : all) {
+    const auto wire = static_cast<std::uint32_t>(to_msg(s));
+    EXPECT_TRUE(seen.insert(wire).second) << "two sources share " << wire;
+    EXPECT_EQ(command_source(wire), s);
+    EXPECT_EQ(command_source_name(wire), supervisor::to_string(s));
+    EXPECT_EQ(is_safe_source(wire),
+              s == CommandSource::kSafeNull || s == CommandSource::kPositionHold);
+    EXPECT_EQ(is_request_source(wire),
+              s == CommandSource::kRequest || s == CommandSource::kHeldRequest);
+  }
+  EXPECT_EQ(to_msg(CommandSource::kPositionHold), msg::COMMAND_POSITION_HOLD);
+  EXPECT_FALSE(command_source(5));
+  EXPECT_EQ(command_source_name(5), "unknown source 5");
 }
 
 TEST(Conversions, NonFiniteSamplesAreRecognised) {

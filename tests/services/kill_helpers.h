@@ -12,6 +12,7 @@
 
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
+#include "services/topics/command_source.h"
 #include "services/nodes/plant_node.h"
 
 namespace ehs::services::testing_support {
@@ -68,7 +69,7 @@ inline KillRun kill_controller(const std::string& rig_text, int domain, double d
 // The stretch judged is the last one: a loaded host can stall the whole
 // chain for a few milliseconds before the kill (the plant then nulls the
 // valve itself, and commands resume), which is not the kill. Two layers null
-// the valve (both logged as COMMAND_SAFE_STATE): the supervisor, which
+// the valve (both logged as COMMAND_SAFE_NULL): the supervisor, which
 // answers the sample with a safe command (fresh), and, in real time, the
 // plant's own driver after max_held_commands samples without a command or
 // when the command writer's liveliness is lost (not fresh). On a starved
@@ -84,13 +85,12 @@ inline void expect_safe_after_kill(const KillRun& r, std::size_t max_samples) {
   EXPECT_NE(r.supervisor_log.find("safe state: controller"), std::string::npos)
       << r.supervisor_log;
   ASSERT_FALSE(r.plant.empty());
-  const auto safe = static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE);
-  const auto request = static_cast<std::uint32_t>(msg::COMMAND_FROM_REQUEST);
+  const auto safe = static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL);
   // The supervisor's safe state: the first fresh safe command after the last
   // request-sourced one.
   std::size_t last_request = 0;
   for (std::size_t k = 0; k < r.plant.size(); ++k) {
-    if (r.plant[k].fresh && r.plant[k].source == request) last_request = k;
+    if (r.plant[k].fresh && is_request_source(r.plant[k].source)) last_request = k;
   }
   std::size_t supervisor_safe = r.plant.size();
   for (std::size_t k = last_request + 1; k < r.plant.size(); ++k) {

@@ -17,6 +17,7 @@
 
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
+#include "services/topics/command_source.h"
 #include "services/nodes/plant_node.h"
 
 namespace ts = ehs::services::testing_support;
@@ -134,7 +135,7 @@ TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandby
   ASSERT_GT(trace.size(), static_cast<std::size_t>(k_held)) << "plant trace too short";
   for (std::size_t k = static_cast<std::size_t>(k_standby); k <= static_cast<std::size_t>(k_held);
        ++k) {
-    ASSERT_EQ(trace[k].source, static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE)) << k;
+    ASSERT_FALSE(ehs::services::is_request_source(trace[k].source)) << k;  // idle in STANDBY
     ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
   }
 }

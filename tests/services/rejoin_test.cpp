@@ -13,13 +13,14 @@
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
-#include "services/app/service_shell.h"
+#include "services/app/cut_off.h"
 #include "services/nodes/controller_node.h"
 #include "services/nodes/filter_node.h"
 #include "services/nodes/loop_settings.h"
 #include "services/nodes/plant_node.h"
 #include "services/nodes/supervisor_node.h"
 #include "services/pubsub/in_memory_bus.h"
+#include "services/topics/command_source.h"
 #include "services/topics/topic_names.h"
 #include "node_test_support.h"
 
@@ -113,7 +114,7 @@ struct Rig {
   std::uint64_t next_id = 0;
 };
 
-bool from_request(const msg::ValveCommand& c) { return c.source() == msg::COMMAND_FROM_REQUEST; }
+bool from_request(const msg::ValveCommand& c) { return is_request_source(c.source()); }
 
 TEST(RejoinSupervisor, RestartedIntoARunningLockstepLoopWaitsInStandbyUntilArmAndStart) {
   Rig rig(scenario(4.0));

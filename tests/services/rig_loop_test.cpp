@@ -202,7 +202,7 @@ TEST(RigLoop, DeadControllerDetectedByLivelinessNullsTheValveInLockstep) {
   const auto trace = rig.plant.take_trace();
   std::size_t first_safe = trace.size();
   for (std::size_t k = 0; k < trace.size(); ++k) {
-    if (trace[k].source == static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE)) {
+    if (trace[k].source == static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL)) {
       first_safe = std::min(first_safe, k);
       EXPECT_EQ(trace[k].u_applied_ma, 0.0) << k;
     }
@@ -308,7 +308,7 @@ TEST(RigLoop, RealTimeStaleControllerGoesSafeAndThePlantDriverNullsTheValve) {
   const auto trace = rig.plant.take_trace();
   // max_missed_requests = 3: held for at most three periods, then the null command.
   EXPECT_EQ(trace.back().u_applied_ma, 0.0);
-  EXPECT_EQ(trace.back().source, static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE));
+  EXPECT_EQ(trace.back().source, static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL));
   EXPECT_NE(trace[199].u_applied_ma, 0.0);
 }
 

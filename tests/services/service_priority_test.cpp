@@ -1,4 +1,4 @@
-// The two-step real-time scheduling of the services (service_shell.h): the
+// The two-step real-time scheduling of the services (realtime_priority.h): the
 // loop thread and the threads it creates afterwards run SCHED_FIFO, threads
 // that existed before (the DDS participant's event and receive threads)
 // keep normal scheduling; over UDP the first step already raises it.
@@ -12,7 +12,7 @@
 
 #include "fresh_thread.h"
 
-#include "services/app/service_shell.h"
+#include "services/app/realtime_priority.h"
 
 namespace ehs::services {
 namespace {

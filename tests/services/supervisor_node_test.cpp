@@ -17,6 +17,7 @@
 #include "services/nodes/plant_node.h"
 #include "services/nodes/supervisor_node.h"
 #include "services/pubsub/in_memory_bus.h"
+#include "services/topics/command_source.h"
 #include "services/topics/topic_names.h"
 #include "node_test_support.h"
 
@@ -168,12 +169,28 @@ TEST(SupervisorNode, HoldIsSafeButNotLatched) {
   EXPECT_TRUE(rig.command(msg::MODE_CMD_HOLD).accepted());
   rig.run_to(1200);
   EXPECT_TRUE(rig.supervisor.safe_state());
-  EXPECT_EQ(rig.commands.back().source(), static_cast<std::uint32_t>(msg::COMMAND_SAFE_STATE));
+  EXPECT_EQ(rig.commands.back().source(), static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL));
   EXPECT_TRUE(rig.command(msg::MODE_CMD_START).accepted());
   rig.run_to(1300);
   EXPECT_FALSE(rig.supervisor.safe_state());
   EXPECT_TRUE(rig.command(msg::MODE_CMD_STOP).accepted());
   EXPECT_EQ(rig.supervisor.mode(), supervisor::Mode::kStandby);
+}
+
+// The wire names each of the supervisor's sources: running, the controller's
+// request; in HOLD with the position-hold safe state, the fallback's current
+// (it was labelled "valve to null" when the wire had two sources).
+TEST(SupervisorNode, CommandsCarryTheSupervisorsOwnSource) {
+  config::Scenario s = scenario(60.0);
+  s.mutable_supervisor()->set_safe_state(config::SupervisorConfig::POSITION_HOLD);
+  Rig rig(s, SupervisorStart::kAutoRun, "narc");
+  rig.run_to(1000);
+  EXPECT_EQ(rig.commands.back().source(), static_cast<std::uint32_t>(msg::COMMAND_FROM_REQUEST));
+  EXPECT_TRUE(rig.command(msg::MODE_CMD_HOLD).accepted());
+  rig.run_to(1200);
+  EXPECT_TRUE(rig.supervisor.safe_state());
+  EXPECT_EQ(rig.commands.back().source(), static_cast<std::uint32_t>(msg::COMMAND_POSITION_HOLD));
+  EXPECT_TRUE(is_safe_source(rig.commands.back().source()));
 }
 
 TEST(SupervisorNode, NonFiniteRequestsAreRejectedCountedAndEndInAFault) {

@@ -13,6 +13,7 @@
 
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
+#include "services/topics/command_source.h"
 
 namespace ts = ehs::services::testing_support;
 using ehs::services::ChildProcess;
@@ -49,13 +50,12 @@ TEST(SupervisorRealTime, StoppedControllerGoesSafeWithin10MsAndTheFaultLatches) 
   EXPECT_NE(sup_log.find("[FAULT]"), std::string::npos) << sup_log;
 
   const auto trace = ehs::services::read_plant_trace(dir + "/plant.csv");
-  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_STATE);
+  const auto safe = static_cast<std::uint32_t>(ehs::msg::COMMAND_SAFE_NULL);
   // The last sample the controller answered, then the first safe answer after
   // it (a loaded machine may cause earlier, recovered misses: they do not count).
-  const auto from_request = static_cast<std::uint32_t>(ehs::msg::COMMAND_FROM_REQUEST);
   std::size_t last_fresh = 0;
   for (std::size_t k = 0; k < trace.size(); ++k) {
-    if (trace[k].fresh && trace[k].source == from_request) last_fresh = k;
+    if (trace[k].fresh && ehs::services::is_request_source(trace[k].source)) last_fresh = k;
   }
   std::size_t first_safe = trace.size();
   for (std::size_t k = last_fresh; k < trace.size(); ++k) {

@@ -1,0 +1,22 @@
+#pragma once
+// Real-time scheduling when the rig config asks for it (realtime_priority >
+// 0), in two steps: Fast DDS 2.9 has no per-thread settings, and a thread
+// inherits the policy of the thread that creates it. Both report a refusal
+// on stderr and carry on.
+
+#include "idl/ehs_rig.pb.h"
+
+namespace ehs::services {
+
+// Step 1, at start-up: locks memory; over UDP also SCHED_FIFO at once, since
+// the participant's receive threads carry the loop samples there.
+void apply_realtime_priority(const config::RigConfig& rig, const char* service);
+// Step 2, right after the DDS participant exists and before any reader: on
+// shared memory, SCHED_FIFO for the calling (loop) thread, so the readers'
+// data-sharing listeners, which carry the loop samples, inherit it, while the
+// participant's own threads stay at normal priority: its event thread
+// re-arms the deadline timers on every sample and would otherwise compete
+// with the loop for the CPU (measured in docs/benchmarks.md).
+void raise_loop_thread_priority(const config::RigConfig& rig, const char* service);
+
+}  // namespace ehs::services
