@@ -24,10 +24,10 @@
 #include <string>
 #include <thread>
 
-#include "services/app/rig_config.h"
 #include "services/app/exit_codes.h"
 #include "services/app/log_line.h"
 #include "services/app/realtime_priority.h"
+#include "services/app/rig_config.h"
 #include "services/app/service_main.h"
 #include "services/app/stop_signal.h"
 #include "services/nodes/loop_settings.h"
