@@ -20,7 +20,14 @@ int service_main(const ServiceProgram& program, int argc, char** argv) {
   ServiceOptions o;
   add_service_options(app, o, program.options);
   if (program.add_options) program.add_options(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help is a clean exit; a bad option or value is a refused configuration.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    log_line(name, std::string("configuration error: ") + e.what());
+    return kExitConfig;
+  }
   install_stop_signals();
   ServiceConfig c;
   try {

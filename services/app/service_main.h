@@ -2,9 +2,10 @@
 // The one skeleton of every rig program (ehs-plant, ehs-filter,
 // ehs-controller, ehs-supervisor, ehs-recorder):
 //
-//   configure   the command line (service_options.h), every file loaded and
-//               validated (service_config.h), then the program's own checks;
-//               any error exits kExitConfig before the program joins the domain
+//   configure   the command line (service_options.h; a bad option or value is
+//               a configuration error too), every file loaded and validated
+//               (service_config.h), then the program's own checks; any error
+//               exits kExitConfig before the program joins the domain
 //   prepare     CPUs pinned and memory locked before any thread exists
 //   activate    the program's run(): join the domain, readers and writers,
 //               report ACTIVE

@@ -210,14 +210,6 @@ RigRunResult collect_result(const RigRunRequest& req, const RunFiles& f,
                                 read_controller_trace(f.controller_record));
   result.metrics = run_metrics(req.scenario, result.samples);
   result.stats = reports.finals();
-  for (const char* service : kLoopServices) {
-    bool reported = false;
-    for (const msg::TimingStats& st : result.stats) reported = reported || st.service() == service;
-    if (reported) continue;
-    for (std::string& line : logged_timing_lines(req.work_dir + "/" + service + ".log", service)) {
-      result.stats_from_logs.push_back(std::move(line));
-    }
-  }
   result.supervisor_detail = reports.detail(topics::kServiceSupervisor);
   result.fault_latched = reports.fault_latched();
   if (result.fault_latched && result.supervisor_detail.empty()) {
@@ -261,21 +253,6 @@ RigRunResult run_rig(const RigRunRequest& req) {
   run_to_the_end(req, procs, reports, plant, t_start);
   stop_services(procs, plant);
   return collect_result(req, files, reports, t_start);
-}
-
-std::vector<std::string> logged_timing_lines(const std::string& log_path,
-                                             const std::string& service) {
-  std::vector<std::string> lines;
-  std::ifstream in(log_path);
-  const std::string prefix = service + ": ";
-  const std::string hop = " @ " + service + ": ";
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(prefix, 0) == 0 && line.find(hop) != std::string::npos) {
-      lines.push_back(line.substr(prefix.size()));
-    }
-  }
-  return lines;
 }
 
 }  // namespace ehs::services

@@ -58,11 +58,6 @@ struct RigRunResult {
   std::vector<run::LoopSample> samples;  // one per plant sample, ehs-sim's LoopSample
   run::TrackingMetrics metrics;
   std::vector<msg::TimingStats> stats;   // final report of every service and input topic
-  // A service whose final report never reached the launcher over DDS (1 run
-  // in 8-15 for one service on a loaded host, cause not found; see
-  // docs/distributed-rig.md, known limits): its statistics lines as the
-  // service logged them, "<topic> @ <service>: ...".
-  std::vector<std::string> stats_from_logs;
   std::string supervisor_detail;         // the supervisor's last lifecycle detail (fault reason)
   // The supervisor's last status said FAULT or ESTOP: the run ended with a
   // latched fault (its reason in supervisor_detail); ehs-rig run exits
@@ -72,11 +67,6 @@ struct RigRunResult {
 };
 
 RigRunResult run_rig(const RigRunRequest& request);
-
-// The timing lines a service logged when it stopped ("<service>: <topic> @
-// <service>: ..."), without the "<service>: " prefix; none for a missing file.
-std::vector<std::string> logged_timing_lines(const std::string& log_path,
-                                             const std::string& service);
 
 // Directory of the running executable (to find the sibling service binaries).
 std::string own_directory();

@@ -218,10 +218,6 @@ int main(int argc, char** argv) {
                   r.samples.size(), r.wall_time_s,
                   static_cast<double>(r.samples.size()) / r.wall_time_s);
       for (const auto& st : r.stats) std::printf("  %s\n", svc::describe(st).c_str());
-      for (const auto& line : r.stats_from_logs) {
-        std::printf("  %s (from the service's log: its final report did not arrive over DDS)\n",
-                    line.c_str());
-      }
       if (!r.supervisor_detail.empty()) {
         std::printf("  supervisor: %s\n", r.supervisor_detail.c_str());
       }

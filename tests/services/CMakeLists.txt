@@ -19,6 +19,12 @@ ehs_add_test(services_vocabulary_test
 target_compile_definitions(services_vocabulary_test PRIVATE
   EHS_TOPICS_IDL="${CMAKE_SOURCE_DIR}/idl/ehs_topics.idl")
 
+# Keyed topics hash one key to one instance (the lost final report's cause).
+ehs_add_test(services_topic_key_test
+  SOURCES topic_key_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 ehs_add_test(services_loop_test
   SOURCES rig_loop_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core

@@ -1,33 +1,38 @@
-// The launcher's fallback for a final report that never arrived over DDS:
-// the statistics lines the service logged.
-#include "services/launcher/rig_runner.h"
-
-#include <unistd.h>
-
-#include <cstdio>
-#include <fstream>
-#include <string>
+// ehs-rig's join of the plant's and the controller's run records into
+// ehs-sim's per-sample record (services/launcher/run_records.h).
+#include "services/launcher/run_records.h"
 
 #include <gtest/gtest.h>
+
+#include "controller/reference_generator.h"
+#include "node_test_support.h"
 
 namespace ehs::services {
 namespace {
 
-TEST(LoggedTimingLines, TakesTheServicesOwnHopLinesOnly) {
-  const std::string path =
-      ::testing::TempDir() + "ehs_plant_log_" + std::to_string(::getpid()) + ".log";
-  {
-    std::ofstream out(path);
-    out << "ehs-plant: stepped 4000 samples in 4.001 s after the start-up handshake\n"
-        << "ehs-plant: ehs/valve_command @ ehs-plant: 3960 received, 3920 on time\n"
-        << "ehs-filter: ehs/sensor_sample @ ehs-filter: 1 received\n"
-        << "ehs-plant: ehs/valve_command @ ehs-filter: not this service's hop\n";
+TEST(RunRecords, EveryPlantSampleOnceWithTheControllersRowOrTheScenariosReference) {
+  const config::Scenario s = testing_support::stable_condition1(1.0);
+  std::vector<PlantTraceRow> plant(3);
+  for (std::size_t k = 0; k < plant.size(); ++k) {
+    plant[k].k = k;
+    plant[k].t = 0.001 * static_cast<double>(k);
+    plant[k].u_applied_ma = 1.0 + static_cast<double>(k);
   }
-  const auto lines = logged_timing_lines(path, "ehs-plant");
-  ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0], "ehs/valve_command @ ehs-plant: 3960 received, 3920 on time");
-  std::remove(path.c_str());
-  EXPECT_TRUE(logged_timing_lines(path, "ehs-plant").empty()) << "a missing log gives nothing";
+  std::vector<ControllerTraceRow> ctrl(2);
+  ctrl[0].k = 0;
+  ctrl[0].output.u_ma = 7.0;
+  ctrl[0].reference.xd = 0.125;
+  ctrl[1].k = 2;  // sample 1 never reached the controller
+  ctrl[1].output.u_ma = 9.0;
+  const std::vector<sim::LoopSample> joined = join_records(s, plant, ctrl);
+  ASSERT_EQ(joined.size(), 3u);
+  EXPECT_EQ(joined[0].control.u_ma, 7.0);
+  EXPECT_EQ(joined[0].reference.xd, 0.125);
+  EXPECT_EQ(joined[2].control.u_ma, 9.0);
+  EXPECT_EQ(joined[1].u_applied_ma, 2.0);
+  const control::ReferenceGenerator reference(s.reference());
+  EXPECT_EQ(joined[1].reference.xd, reference.at(plant[1].t).xd);
+  EXPECT_EQ(joined[1].control.u_ma, 0.0);
 }
 
 }  // namespace
