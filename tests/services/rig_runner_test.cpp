@@ -24,7 +24,7 @@ TEST(RunRecords, EveryPlantSampleOnceWithTheControllersRowOrTheScenariosReferenc
   ctrl[0].reference.xd = 0.125;
   ctrl[1].k = 2;  // sample 1 never reached the controller
   ctrl[1].output.u_ma = 9.0;
-  const std::vector<sim::LoopSample> joined = join_records(s, plant, ctrl);
+  const std::vector<run::LoopSample> joined = join_records(s, plant, ctrl);
   ASSERT_EQ(joined.size(), 3u);
   EXPECT_EQ(joined[0].control.u_ma, 7.0);
   EXPECT_EQ(joined[0].reference.xd, 0.125);
