@@ -101,7 +101,8 @@ std::vector<Event> events(const Recording& recording) {
   }
   std::optional<bool> last_safe;
   for (const auto& d : recording.all<msg::ValveCommand>()) {
-    const bool safe = d.msg.source() == msg::COMMAND_SAFE_STATE;
+    const bool safe = d.msg.source() == msg::COMMAND_SAFE_NULL ||
+                      d.msg.source() == msg::COMMAND_POSITION_HOLD;  // a safe state, by either kind
     if (last_safe.has_value() ? safe != *last_safe : safe) {
       const std::string seq = std::to_string(d.msg.stamp().seq());
       out.push_back({d.index, {d.msg.stamp().sample_time_s(), "valve",

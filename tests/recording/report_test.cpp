@@ -285,7 +285,7 @@ TEST(EventLog, ListsCommandsAcksModeChangesFaultsAndSafeState) {
   held.last_sample_time_s(2.5);
   msg::ValveCommand safe;
   safe.stamp(stamp(2500, 2.5));
-  safe.source(msg::COMMAND_SAFE_STATE);
+  safe.source(msg::COMMAND_SAFE_NULL);
   msg::ServiceState state;
   state.service("ehs-plant");
   state.state(msg::LIFECYCLE_FINISHED);

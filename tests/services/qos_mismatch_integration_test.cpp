@@ -12,7 +12,7 @@
 
 #include "config/config_loader.h"
 #include "integration_helpers.h"
-#include "services/app/service_shell.h"
+#include "services/app/exit_codes.h"
 
 namespace ehs::services {
 namespace {
