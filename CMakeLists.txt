@@ -49,7 +49,7 @@ endfunction()
 # and ehs-report use them too. Only services/ and dashboard_cli/ link Fast DDS.
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)  # header-only fixed_string of the generated types
-ehs_add_parts(common idl config plant_sim controller supervisor run services/topics recording sim)
+ehs_add_parts(common idl config plant_sim controller supervisor run services/topics recording sim security)
 
 if(EHS_BUILD_DDS)
   ehs_add_parts(services dashboard_cli)

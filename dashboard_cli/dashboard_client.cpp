@@ -29,7 +29,6 @@ DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string
     : client_("ehsctl@" + std::to_string(static_cast<long long>(getpid()))),
       created_ns_(services::wall_clock_ns()),
       dds_(std::make_unique<services::DdsParticipant>(rig, qos_file, "ehsctl")) {
-  commands_ = dds_->publisher<msg::ModeCommand>(topics::kModeCommand, TopicKind::kCommand);
   status_ = dds_->subscribe<msg::SupervisorStatus>(
       topics::kSupervisorStatus, TopicKind::kState,
       [this](const msg::SupervisorStatus& m, std::int64_t) {
@@ -113,6 +112,11 @@ std::optional<msg::ModeAck> DashboardClient::command(msg::ModeCommandKind kind,
                                                      msg::ControlLawId law, bool reset_estimates,
                                                      std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
+  // Only when a command is sent: under DDS-Security a read-only identity
+  // (observer) may not create this writer at all.
+  if (!commands_) {
+    commands_ = dds_->publisher<msg::ModeCommand>(topics::kModeCommand, TopicKind::kCommand);
+  }
   if (!wait_for_supervisor(timeout)) return std::nullopt;
   // The command topic is volatile: only a matched reader gets it.
   while (commands_->matched_readers() == 0) {

@@ -22,7 +22,10 @@
 #include "dashboard_cli/dashboard_client.h"
 #include "dashboard_cli/dashboard_view.h"
 #include "services/app/cli_checks.h"
+#include "security/role_table.h"
 #include "services/app/rig_config.h"
+#include "services/pubsub/security_settings.h"
+#include "services/topics/topic_names.h"
 #include "services/topics/conversions.h"
 #include "supervisor/mode.h"
 
@@ -51,7 +54,27 @@ struct Options {
   double period_s = 0.2;  // watch: refresh period (several times a second)
   std::string law;
   bool reset_estimates = false;
+  std::string keystore;  // DDS-Security on with this keystore
+  std::string identity;  // the keystore identity (default: operator)
+  std::string roles = security::kDefaultRoleTable;
+  bool skip_role_check = false;  // tests only: send what the role may not
 };
+
+// Under DDS-Security, a command the identity's role may not publish is
+// refused here, naming the role (Fast DDS would refuse the writer anyway,
+// with a message that says nothing of roles).
+bool command_allowed(const std::string& cmd, const Options& o, const config::RigConfig& rig) {
+  if (!rig.security().enabled() || o.skip_role_check) return true;
+  const security::CertificateInfo id = services::check_security_material(rig, "ehsctl");
+  const security::RoleTable table = security::load_role_table(o.roles);
+  if (table.may_publish(id.role, services::topics::kModeCommand)) return true;
+  std::fprintf(stderr,
+               "ehsctl: `%s` refused: identity %s has role %s, which may not publish %s "
+               "(%s); use an operator identity (--identity)\n",
+               cmd.c_str(), id.common_name.c_str(), id.role.c_str(), services::topics::kModeCommand,
+               o.roles.c_str());
+  return false;
+}
 
 void print(const std::string& s) {
   std::fputs(s.c_str(), stdout);
@@ -76,6 +99,15 @@ int run(const std::string& cmd, const Options& o) {
     services::validate_rig_config(rig, "--domain");
   }
   if (!o.qos.empty()) rig.set_qos_profile_file(o.qos);
+  if (!o.keystore.empty()) {
+    rig.mutable_security()->set_enabled(true);
+    rig.mutable_security()->set_keystore(o.keystore);
+  }
+  if (!o.identity.empty()) rig.mutable_security()->set_identity(o.identity);
+  // Before joining the domain: the material (file and reason) and the role.
+  if (rig.security().enabled()) services::check_security_material(rig, "ehsctl");
+  const bool is_command = cmd != "status" && cmd != "watch" && cmd != "faults" && cmd != "misses";
+  if (is_command && !command_allowed(cmd, o, rig)) return kExitRejected;
   const std::string qos_file = config::resolve_config_path(rig.qos_profile_file());
   if (access(qos_file.c_str(), R_OK) != 0) {
     throw config::ConfigError(qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
@@ -150,6 +182,13 @@ int main(int argc, char** argv) {
   app.add_option("--rig", o.rig, "Rig config file: transport and discovery, as the services")
       ->capture_default_str();
   app.add_option("--qos", o.qos, "Fast DDS XML profile file (overrides the rig config)");
+  app.add_option("--keystore", o.keystore, "DDS-Security on, with this keystore (docs/security.md)");
+  app.add_option("--identity", o.identity, "DDS-Security identity in the keystore (default: operator)");
+  app.add_option("--roles", o.roles, "Role table for the local check of commands")
+      ->capture_default_str();
+  // Tests only (tests/security): skip the local role check to show that the
+  // rig itself refuses the command. Hidden from --help.
+  app.add_flag("--test-skip-role-check", o.skip_role_check)->group("");
   app.add_flag("--json", o.json, "Print JSON (one object per line) for scripts");
   app.add_option("--timeout", o.timeout_s, "Seconds to wait for the supervisor")
       ->capture_default_str()

@@ -6,6 +6,7 @@ set(EHS_PROTO_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs_config.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs_rig.proto
   ${CMAKE_CURRENT_SOURCE_DIR}/ehs_supervisor.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/ehs_security.proto
 )
 set(EHS_PROTO_OUT ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${EHS_PROTO_OUT}/idl)

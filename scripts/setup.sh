@@ -23,6 +23,9 @@ PACKAGES=(
   debootstrap
   # process tools used by the integration tests
   procps iproute2
+  # DDS-Security: key material (scripts/ehs-pki, the checks' OpenSSL API) and
+  # the encrypted-wire test's capture
+  openssl libssl-dev tcpdump
 )
 
 missing=()

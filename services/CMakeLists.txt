@@ -40,6 +40,7 @@ target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_contro
 add_library(ehs_rig_dds STATIC
   pubsub/dds_participant.cpp
   pubsub/qos_mismatch.cpp
+  pubsub/security_settings.cpp
   app/cut_off.cpp
   app/health_file.cpp
   app/log_line.cpp
@@ -51,7 +52,7 @@ add_library(ehs_rig_dds STATIC
   app/service_reporter.cpp
   app/stop_signal.cpp
   app/trace_files.cpp)
-target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_topic_pubsub fastrtps CLI11::CLI11
+target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_security ehs_topic_pubsub fastrtps CLI11::CLI11
   Threads::Threads PRIVATE ehs_warnings)
 
 foreach(svc plant filter controller supervisor)
@@ -68,6 +69,7 @@ add_library(ehs_rig_launcher STATIC
   launcher/rig_runner.cpp
   launcher/run_guardian.cpp
   launcher/run_records.cpp
+  launcher/secure_rig.cpp
   launcher/stale_shm.cpp)
 target_link_libraries(ehs_rig_launcher PUBLIC ehs_rig_dds ehs_sim_core PRIVATE ehs_warnings)
 add_executable(ehs-rig main/ehs_rig_main.cpp)

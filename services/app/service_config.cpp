@@ -37,6 +37,11 @@ ServiceConfig configure_service(const ServiceOptions& o) {
   ServiceConfig c;
   c.scenario = configure_scenario(o.scenario, o.gains, o.noise);
   RigSetup rig = configure_rig(o.rig, o.domain, o.qos);
+  if (!o.keystore.empty()) {
+    rig.rig.mutable_security()->set_enabled(true);
+    rig.rig.mutable_security()->set_keystore(o.keystore);
+  }
+  if (!o.identity.empty()) rig.rig.mutable_security()->set_identity(o.identity);
   check_rig_against_scenario(rig.rig, c.scenario, rig.rig_path);
   c.rig = std::move(rig.rig);
   c.qos_file = std::move(rig.qos_file);

@@ -9,6 +9,7 @@
 #include "services/app/exit_codes.h"
 #include "services/app/log_line.h"
 #include "services/app/realtime_priority.h"
+#include "services/pubsub/security_settings.h"
 #include "services/app/stop_signal.h"
 #include "services/pubsub/dds_participant.h"
 
@@ -32,6 +33,9 @@ int service_main(const ServiceProgram& program, int argc, char** argv) {
   ServiceConfig c;
   try {
     c = configure_service(o);
+    // The key material too, so a bad file is named (Fast DDS would only
+    // say "Cannot create participant due to initialization error").
+    if (c.rig.security().enabled()) check_security_material(c.rig, name);
     // Before any thread exists, so all of them inherit it; before joining
     // the domain (and before the program's own configure creates any file).
     const std::string pinned = apply_cpu_affinity(c.rig, name);

@@ -22,6 +22,10 @@ void add_service_options(CLI::App& app, ServiceOptions& o, OptionSet which) {
   }
   app.add_option("--health-file", o.health_file,
                  "Keep this file fresh while every input delivers (for container health checks)");
+  app.add_option("--keystore", o.keystore,
+                 "DDS-Security on, with this keystore (overrides the rig config; docs/security.md)");
+  app.add_option("--identity", o.identity,
+                 "DDS-Security identity in the keystore (default: the service's role)");
   if (which.law) {
     app.add_option("--controller", o.law, "Control law: " + control::known_law_names())
         ->capture_default_str()

@@ -20,6 +20,8 @@ struct ServiceOptions {
   std::string trace_out;      // plant, controller: the run record for ehs-rig
   std::string law = "narc";   // controller (and the recorder's header)
   std::string health_file;    // touched while healthy (see ServiceReporter), "" = none
+  std::string keystore;       // non-empty: DDS-Security on with this keystore (docs/security.md)
+  std::string identity;       // overrides the rig config's security identity
 };
 
 // The options a program takes beyond the common ones.

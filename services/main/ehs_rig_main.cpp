@@ -40,6 +40,7 @@
 #include "services/launcher/rig_runner.h"
 #include "services/launcher/run_guardian.h"
 #include "services/launcher/stale_shm.h"
+#include "services/launcher/secure_rig.h"
 #include "recording/report/table1_figures.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
@@ -96,6 +97,8 @@ int main(int argc, char** argv) {
   unsigned parallel = 2;
   double timeout_s = 0;
   double case_duration_s = 0;
+  bool secure = false;
+  std::string keystore, protection;
 
   auto* run = app.add_subcommand("run", "Run one scenario through the rig");
   run->add_option("scenario", scenario_file, "Scenario file (a path, or a name in configs/)")
@@ -128,6 +131,11 @@ int main(int argc, char** argv) {
                     "Give up on a run after this many seconds (0: start-up timeout + 2 x duration "
                     "+ a margin)")
         ->check(svc::finite_range(0.0, svc::kMaxWallTimeS));
+    sub->add_flag("--secure", secure,
+                  "DDS-Security on (a throw-away keystore unless --keystore or the rig file names one)");
+    sub->add_option("--keystore", keystore, "DDS-Security on, with this keystore (ehs-pki)");
+    sub->add_option("--protection", protection, "Payload protection under --secure")
+        ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   }
   CLI11_PARSE(app, argc, argv);
   // A closed output (`ehs-rig run ... | head -3`) must not kill the launcher
@@ -137,6 +145,12 @@ int main(int argc, char** argv) {
   // Configure: everything is validated before any process starts, by the
   // services' own configure step (services/app/service_config.h).
   ehs::config::RigConfig rig;
+  struct Throwaway {  // the throw-away keystore of --secure, removed on the way out
+    std::string path;
+    ~Throwaway() {
+      if (!path.empty()) std::filesystem::remove_all(path);
+    }
+  } throwaway;
   std::string qos_file;
   std::string rig_path;
   try {
@@ -147,15 +161,32 @@ int main(int argc, char** argv) {
     rig = std::move(setup.rig);
     qos_file = std::move(setup.qos_file);
     rig_path = std::move(setup.rig_path);
+    if (secure || !keystore.empty()) rig.mutable_security()->set_enabled(true);
+    if (!keystore.empty()) rig.mutable_security()->set_keystore(keystore);
+    if (!protection.empty()) {
+      ehs::config::RigSecurity::Protection p{};
+      ehs::config::RigSecurity::Protection_Parse(
+          protection == "none" ? "NONE" : protection == "sign" ? "SIGN" : "ENCRYPT", &p);
+      rig.mutable_security()->set_protection(p);
+    }
+    if (rig.security().enabled()) {
+      throwaway.path = make_work_dir("");
+      svc::prepare_secure_rig(rig, svc::own_directory(), throwaway.path + "/keystore");
+    }
   } catch (const ehs::config::ConfigError& e) {
     std::cerr << "ehs-rig: configuration error: " << e.what() << "\n";
     return svc::kExitConfig;
+  } catch (const std::runtime_error& e) {  // the throw-away keystore
+    std::cerr << "ehs-rig: " << e.what() << "\n";
+    return svc::kExitFailure;
   }
 
   // Before any thread: the children and temporary folders die with ehs-rig.
   std::optional<svc::RunGuardian> guardian;
   try {
     guardian.emplace(kGuardianGrace);
+    // Private keys too: the throw-away keystore goes whatever ends ehs-rig.
+    if (!throwaway.path.empty()) guardian->watch_dir(throwaway.path);
   } catch (const std::exception& e) {
     std::cerr << "ehs-rig: " << e.what() << "\n";
     return svc::kExitFailure;

@@ -8,6 +8,8 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "services/pubsub/security_settings.h"
+
 namespace ehs::services {
 namespace {
 
@@ -73,6 +75,8 @@ DdsParticipant::DdsParticipant(const config::RigConfig& rig, const std::string& 
     disc.m_DiscoveryServers.push_back(server);
   }
 
+  apply_localhost_only(rig, pqos);
+  apply_security(rig, name, pqos);  // checks the key material first (MaterialError)
   participant_ = f->create_participant(static_cast<dds::DomainId_t>(rig.domain_id()), pqos);
   if (participant_ == nullptr) {
     throw DdsError("cannot create the DDS participant " + name + " on domain " +
@@ -125,7 +129,10 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
   // shared segment, and when the process left first the sample was gone: 1
   // run in 8 lost the plant's final timing report though the writer had its
   // acknowledgement. Through the transport the reader holds its own copy.
-  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind)) q.data_sharing().off();
+  // Under DDS-Security the payload must go through the crypto plugin.
+  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind) || rig_.security().enabled()) {
+    q.data_sharing().off();
+  }
   return q;
 }
 
@@ -141,7 +148,9 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
     if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
   }
-  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind)) q.data_sharing().off();
+  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind) || rig_.security().enabled()) {
+    q.data_sharing().off();
+  }
   return q;
 }
 
