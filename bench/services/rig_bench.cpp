@@ -52,6 +52,7 @@ constexpr double kFloorGraceS = 30;
 
 struct Bench {
   std::string mode, rig_file, dir;
+  std::string secure;  // "": insecure; none, sign, encrypt: ehs-rig --secure --protection
   double seconds = 0;
   int domain = 0;
 };
@@ -144,10 +145,11 @@ RunFigures run_rig(const Bench& b, const std::string& dir) {
   const std::string log = dir + "/rig.log";
   const double steal0 = ehs::bench::steal_seconds();
   const auto start = std::chrono::steady_clock::now();
-  ChildProcess rig("ehs-rig",
-                   {std::string(EHS_RIG_BIN), "run", b.dir + "/scenario.pbtxt", "--rig", b.rig_file,
-                    "--domain", std::to_string(b.domain), "--keep", dir + "/run"},
-                   log);
+  std::vector<std::string> argv = {std::string(EHS_RIG_BIN), "run", b.dir + "/scenario.pbtxt",
+                                   "--rig", b.rig_file, "--domain", std::to_string(b.domain),
+                                   "--keep", dir + "/run"};
+  if (!b.secure.empty()) argv.insert(argv.end(), {"--secure", "--protection", b.secure});
+  ChildProcess rig("ehs-rig", argv, log);
   f.services = watch([&rig] { return rig.running(); },
                      [&log] {
                        std::map<std::string, pid_t> pids;
@@ -304,6 +306,10 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_name, "Scenario file")->capture_default_str();
   app.add_option("--domain", b.domain, "DDS domain")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--rig", b.rig_file, "Rig config (default: rig/lockstep.pbtxt or rig/realtime.pbtxt)");
+  app.add_option("--secure", b.secure,
+                 "DDS-Security on (ehs-rig --secure, throw-away keystore) with this payload "
+                 "protection; the floor stays insecure")
+      ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   auto* floor_flag = app.add_flag("--floor", floor_only,
                                   "Run the middleware's floor (floor_ring) instead of the rig");
   app.add_option("--vs-floor", pairs, "Run N pairs, rig then floor, and print the ratios")

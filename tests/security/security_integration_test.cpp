@@ -1,0 +1,471 @@
+// DDS-Security of the rig against intruders (issue 10, tests 1-7), with the
+// real executables, each test on its own domain, every key made here by
+// ehs-pki (a throw-away CA per suite). Runs are short: a secure handshake
+// costs each participant tens of milliseconds. Each protection is shown to
+// fail without it (the Insecure... controls).
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdlib>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/app/service_shell.h"
+#include "tests/services/integration_helpers.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+namespace fs = std::filesystem;
+
+constexpr double kRunS = 1.5;  // plant seconds of every secure run here
+
+std::string pki_bin() { return ts::bin("ehs-pki"); }
+std::string qos_file() { return config::resolve_config_path("qos/ehs_qos.xml"); }
+
+void pki(const std::string& keystore, const std::vector<std::string>& args,
+         const std::string& roles = "") {
+  std::vector<std::string> argv = {pki_bin(), "--keystore", keystore};
+  if (!roles.empty()) argv.insert(argv.end(), {"--roles", roles});
+  argv.insert(argv.end(), args.begin(), args.end());
+  const ts::Output o = ts::run(argv, keystore + ".log", 60);
+  ASSERT_EQ(o.exit_code, 0) << o.text;
+}
+
+// The suite's keystores: the rig's (every identity the tests use), another
+// CA's, and a forged permissions CA that grants the rig's observer everything.
+class SecureRig : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string(ts::make_temp_dir());
+    const std::string ks = rig_ks();
+    pki(ks, {"init"});
+    const std::pair<const char*, const char*> ids[] = {
+        {"plant", "plant"},         {"filter", "filter"},     {"controller", "controller"},
+        {"supervisor", "supervisor"}, {"recorder", "recorder"}, {"observer", "launcher"},
+        {"observer", "watcher"},     {"controller", "rogue-controller"}, {"operator", "op"}};
+    for (const auto& [role, name] : ids) pki(ks, {"issue", role, name});
+    // Permissions of their own making that allow everything the intruder tries.
+    const std::string roles = *dir_ + "/forged_roles.pbtxt";
+    std::string table;
+    for (const char* role : {"observer", "supervisor"}) {
+      table += std::string("role { role: \"") + role +
+               "\" publish: \"ehs/valve_command\" publish: \"ehs/valve_request\" publish: "
+               "\"ehs/mode_command\" subscribe: \"ehs/sensor_sample\" }\n";
+    }
+    ts::write_text(roles, table);
+    // Another CA, with an identity named like the rig's supervisor.
+    pki(other_ks(), {"init"});
+    pki(other_ks(), {"issue", "supervisor", "supervisor"});
+    pki(other_ks(), {"permissions"}, roles);
+    // Forged: the watcher's real certificate, permissions signed by a CA of its own.
+    const std::string forged = forged_ks();
+    pki(forged, {"init"});
+    fs::create_directories(forged + "/identities/watcher");
+    fs::copy_file(ks + "/identities/watcher/cert.pem", forged + "/identities/watcher/cert.pem");
+    pki(forged, {"permissions"}, roles);
+    // Secure handshakes between many participants on a loaded 2-core host
+    // take seconds; the services' startup timeout is not what is tested.
+    ts::write_text(rig_file(), "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
+                               "timing { startup_timeout_s: 30 }\n");
+  }
+  static void TearDownTestSuite() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(*dir_);
+    delete dir_;
+  }
+  static std::string rig_ks() { return *dir_ + "/rig-ks"; }
+  static std::string other_ks() { return *dir_ + "/other-ks"; }
+  static std::string forged_ks() { return *dir_ + "/forged-ks"; }
+  static std::string rig_file() { return *dir_ + "/rig.pbtxt"; }
+
+  // The intruder's identity arguments.
+  static std::vector<std::string> identity_args(const std::string& ks, const std::string& name,
+                                                const std::string& access_ks = "") {
+    const std::string acc = access_ks.empty() ? ks : access_ks;
+    return {"--ca", ks + "/ca/ca.pem", "--cert", ks + "/identities/" + name + "/cert.pem", "--key",
+            ks + "/identities/" + name + "/key.pem", "--permissions-ca", acc + "/ca/ca.pem",
+            "--governance", acc + "/governance/encrypt.p7s", "--permissions", acc + "/permissions.p7s"};
+  }
+  static std::string* dir_;
+};
+std::string* SecureRig::dir_ = nullptr;
+
+struct Intruder {
+  Intruder(const std::string& name, int domain, const std::vector<std::string>& extra,
+           const std::string& dir)
+      : log(dir + "/intruder-" + name + ".log") {
+    std::vector<std::string> argv = {EHS_INTRUDER_BIN, "--domain", std::to_string(domain), "--qos",
+                                     qos_file()};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    p = std::make_unique<ChildProcess>("intruder-" + name, argv, log);
+  }
+  // Until its participant and endpoints exist.
+  void wait_running() const {
+    for (int i = 0; i < 3000 && ts::read_text(log).find("intruder: running") == std::string::npos; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  // Stops it and returns its report.
+  std::string report() {
+    p->stop(std::chrono::milliseconds(3000));
+    return ts::read_text(log);
+  }
+  std::string log;
+  std::unique_ptr<ChildProcess> p;
+};
+
+// Line "intruder: <endpoint>: ..." of a report.
+std::string line_of(const std::string& report, const std::string& endpoint) {
+  const std::string key = "intruder: " + endpoint + ": ";
+  const auto at = report.find(key);
+  if (at == std::string::npos) return "(no line for " + endpoint + ")\n" + report;
+  return report.substr(at + key.size(), report.find('\n', at) - at - key.size());
+}
+
+// ehs-sim's trace of the same scenario, and the rig's equality with it.
+void expect_equals_sim(const std::string& dir, const std::string& scenario, const std::string& rig_csv,
+                       bool noisy = false) {
+  std::vector<std::string> a = {ts::sim_bin(), "run", "--scenario", scenario, "--controller", "narc",
+                                "--out", dir + "/sim.csv"};
+  if (noisy) a.push_back("--noise");
+  const ts::Output sim = ts::run(a, dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  const std::string want = ts::read_text(dir + "/sim.csv");
+  ASSERT_GT(want.size(), 1000u);
+  EXPECT_TRUE(want == ts::read_text(rig_csv)) << "the secure rig's trace differs from ehs-sim's";
+}
+
+ts::Output rig_run(const std::string& dir, const std::string& scenario, int domain,
+                   const std::vector<std::string>& extra) {
+  std::vector<std::string> a = {ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
+                                "--domain", std::to_string(domain), "--out", dir + "/rig.csv"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return ts::run(a, dir + "/rig.log", 120);
+}
+
+// Tests 1-4 and 6: intruders of every kind on the domain of a secure
+// lockstep run (encrypted payloads): none ever matches a rig endpoint, the
+// valid identities' forbidden writers are refused locally, and the run is
+// ehs-sim's bit for bit.
+TEST_F(SecureRig, IntrudersOfEveryKindMoveNothing) {
+  const ts::ScopedDir tmp;
+  const int domain = 170;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  Intruder none("none", domain, {}, tmp.path);
+  Intruder other("other-ca", domain, identity_args(other_ks(), "supervisor"), tmp.path);
+  Intruder forged("forged", domain, identity_args(rig_ks(), "watcher", forged_ks()), tmp.path);
+  Intruder observer("observer", domain, identity_args(rig_ks(), "watcher"), tmp.path);
+  std::vector<std::string> ctl_args = identity_args(rig_ks(), "rogue-controller");
+  ctl_args.insert(ctl_args.end(), {"--writers", "ehs/valve_command"});  // it may request
+  Intruder controller("controller", domain, ctl_args, tmp.path);
+  for (Intruder* i : {&none, &other, &forged, &observer, &controller}) i->wait_running();
+  const ts::Output rig =
+      rig_run(tmp.path, scenario, domain, {"--keystore", rig_ks(), "--rig", rig_file()});
+  std::map<std::string, std::string> r;
+  for (Intruder* i : {&none, &other, &forged, &observer, &controller}) r[i->log] = i->report();
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  expect_equals_sim(tmp.path, scenario, tmp.path + "/rig.csv");
+
+  // 1, 2: no credentials, another CA: never matched, whatever they send.
+  for (Intruder* i : {&none, &other}) {
+    const std::string& rep = r[i->log];
+    EXPECT_EQ(line_of(rep, "ehs/valve_command writer").rfind("matched 0,", 0), 0u) << rep;
+    EXPECT_EQ(line_of(rep, "ehs/valve_request writer").rfind("matched 0,", 0), 0u) << rep;
+    EXPECT_EQ(line_of(rep, "ehs/sensor_sample reader"), "matched 0, received 0") << rep;
+    const std::string mode = line_of(rep, "ehs/mode_command writer");
+    EXPECT_EQ(mode.rfind("matched 0, sent ", 0), 0u) << rep;
+    EXPECT_NE(mode, "matched 0, sent 0") << "the intruder sent no mode command at all: " << rep;
+  }
+  // 3: a valid observer: its writers refused locally, while it does read.
+  const std::string& obs = r[observer.log];
+  for (const char* w : {"ehs/valve_command writer", "ehs/valve_request writer", "ehs/mode_command writer"}) {
+    EXPECT_EQ(line_of(obs, w), "refused locally") << obs;
+  }
+  EXPECT_EQ(line_of(obs, "ehs/sensor_sample reader").rfind("matched 1,", 0), 0u)
+      << "the observer identity itself is valid and reads: " << obs;
+  // 3, tampered: the observer with permissions of its own making passes its
+  // own check, and the rig refuses it.
+  const std::string& forg = r[forged.log];
+  EXPECT_EQ(line_of(forg, "ehs/mode_command writer").rfind("matched 0, sent ", 0), 0u) << forg;
+  EXPECT_NE(line_of(forg, "ehs/mode_command writer"), "matched 0, sent 0") << forg;
+  EXPECT_EQ(line_of(forg, "ehs/valve_command writer"), "matched 0, sent 0") << forg;
+  EXPECT_EQ(line_of(forg, "ehs/sensor_sample reader"), "matched 0, received 0") << forg;
+  // 4: a valid controller may request but never command the valve.
+  const std::string& ctl = r[controller.log];
+  EXPECT_EQ(line_of(ctl, "ehs/valve_command writer"), "refused locally") << ctl;
+  EXPECT_EQ(line_of(ctl, "ehs/sensor_sample reader"), "refused locally") << ctl;
+}
+
+// The control of the test above: the same intruder without credentials
+// against the insecure rig is matched and hears the loop.
+TEST_F(SecureRig, InsecureRigIsMatchedByTheIntruder) {
+  const ts::ScopedDir tmp;
+  const int domain = 171;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  Intruder none("none", domain, {}, tmp.path);
+  none.wait_running();
+  const ts::Output rig = rig_run(tmp.path, scenario, domain, {});
+  const std::string rep = none.report();
+  EXPECT_EQ(line_of(rep, "ehs/valve_command writer").rfind("matched 1,", 0), 0u) << rep;
+  EXPECT_EQ(line_of(rep, "ehs/mode_command writer").rfind("matched 1,", 0), 0u) << rep;
+  EXPECT_EQ(line_of(rep, "ehs/sensor_sample reader").rfind("matched 1, received ", 0), 0u) << rep;
+  EXPECT_NE(line_of(rep, "ehs/sensor_sample reader"), "matched 1, received 0") << rep;
+  // And it moved the rig: a failed run, or one that is not ehs-sim's.
+  if (rig.exit_code == 0) {
+    const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
+                                    "narc", "--out", tmp.path + "/sim.csv"},
+                                   tmp.path + "/sim.log");
+    ASSERT_EQ(sim.exit_code, 0) << sim.text;
+    EXPECT_FALSE(ts::read_text(tmp.path + "/sim.csv") == ts::read_text(tmp.path + "/rig.csv"))
+        << "the intruder did not disturb the insecure rig: " << rig.text;
+  }
+}
+
+// Test 6 at the other protection levels and conditions, with ehs-rig's
+// throw-away keystore (--secure).
+TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
+  const struct {
+    const char* condition;
+    const char* protection;
+    bool noisy;
+    int domain;
+  } cases[] = {{"condition2_sudden_load.pbtxt", "sign", false, 172},
+               {"condition3_variation_load.pbtxt", "none", true, 173}};
+  for (const auto& c : cases) {
+    const ts::ScopedDir tmp;
+    const std::string scenario = ts::scenario_file(tmp.path, c.condition, kRunS, c.noisy);
+    const ts::Output rig = rig_run(tmp.path, scenario, c.domain,
+                                   {"--secure", "--protection", c.protection, "--rig", rig_file()});
+    ASSERT_EQ(rig.exit_code, 0) << rig.text;
+    expect_equals_sim(tmp.path, scenario, tmp.path + "/rig.csv");
+  }
+}
+
+// Test 5: bad material is refused before joining, with the file and the reason.
+TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
+  const ts::ScopedDir tmp;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  auto copy_ks = [&](const std::string& name) {
+    const std::string to = tmp.path + "/" + name;
+    fs::copy(rig_ks(), to, fs::copy_options::recursive);
+    return to;
+  };
+  const std::string tampered = copy_ks("tampered");
+  {
+    std::string doc = ts::read_text(tampered + "/permissions.p7s");
+    const auto at = doc.find("<default>DENY</default>");
+    ASSERT_NE(at, std::string::npos);
+    doc.replace(at, 23, "<default>ALLOW</default>");
+    ts::write_text(tampered + "/permissions.p7s", doc);
+  }
+  const std::string expired = copy_ks("expired");
+  pki(expired, {"--days", "-1", "issue", "plant", "stale"});
+  const std::string mismatch = copy_ks("mismatch");
+  fs::copy_file(mismatch + "/identities/filter/key.pem", mismatch + "/identities/plant/key.pem",
+                fs::copy_options::overwrite_existing);
+  const struct {
+    std::string keystore, identity, file, reason;
+  } cases[] = {
+      {tampered, "plant", tampered + "/permissions.p7s", "signature does not verify"},
+      {expired, "stale", expired + "/identities/stale/cert.pem", "certificate expired on"},
+      {mismatch, "plant", mismatch + "/identities/plant/key.pem", "private key does not match"},
+      {rig_ks(), "nobody", rig_ks() + "/identities/nobody/cert.pem", "certificate missing"},
+  };
+  for (const auto& c : cases) {
+    const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--domain", "174",
+                                  "--keystore", c.keystore, "--identity", c.identity},
+                                 tmp.path + "/plant.log", 30);
+    EXPECT_EQ(o.exit_code, kExitConfig) << o.text;
+    EXPECT_NE(o.text.find("ehs-plant: configuration error: " + c.file + ": " + c.reason),
+              std::string::npos)
+        << o.text;
+    EXPECT_EQ(o.text.find("Cannot create participant"), std::string::npos) << o.text;
+  }
+  // The launcher, for itself, the same way (before any service starts).
+  const ts::Output o = rig_run(tmp.path, scenario, 174, {"--keystore", tampered});
+  EXPECT_EQ(o.exit_code, kExitConfig) << o.text;
+  EXPECT_NE(o.text.find(tampered + "/permissions.p7s: signature does not verify"), std::string::npos)
+      << o.text;
+}
+
+// Test 3 through ehsctl: an observer's `start` is refused locally naming its
+// role; forced past that check (a test-only flag) its command never reaches
+// the supervisor, while an operator's does. The four services started by
+// hand, real time, the supervisor operated (it waits for ehsctl).
+TEST_F(SecureRig, EhsctlObserverCannotCommandTheSupervisor) {
+  const ts::ScopedDir tmp;
+  const int domain = 175;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", 60);
+  const std::string own_rig = tmp.path + "/rig.pbtxt";
+  ts::write_text(own_rig,
+                 "clock: REAL_TIME\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
+                 "supervisor_auto_run: false\n");
+  const std::vector<std::string> common = {"--scenario", scenario, "--rig", own_rig, "--domain",
+                                           std::to_string(domain), "--keystore", rig_ks(),
+                                           "--duration", "60"};
+  std::vector<std::unique_ptr<ChildProcess>> services;
+  for (const char* s : {"ehs-supervisor", "ehs-controller", "ehs-filter", "ehs-plant"}) {
+    services.push_back(std::make_unique<ChildProcess>(
+        s, ts::service_argv(s, common, {}), tmp.path + "/" + s + ".log"));
+  }
+  auto ctl = [&](const std::string& identity, const std::vector<std::string>& cmd) {
+    std::vector<std::string> a = {EHSCTL_BIN, "--domain", std::to_string(domain), "--rig", own_rig,
+                                  "--keystore", rig_ks(), "--identity", identity, "--timeout", "10"};
+    a.insert(a.end(), cmd.begin(), cmd.end());
+    return ts::run(a, tmp.path + "/ehsctl.log", 30);
+  };
+  const ts::Output refused = ctl("watcher", {"start"});
+  EXPECT_EQ(refused.exit_code, 3) << refused.text;
+  EXPECT_NE(refused.text.find("`start` refused: identity watcher has role observer, which may not "
+                              "publish ehs/mode_command"),
+            std::string::npos)
+      << refused.text;
+  const ts::Output forced = ctl("watcher", {"--test-skip-role-check", "estop"});
+  EXPECT_NE(forced.exit_code, 0) << forced.text;
+  EXPECT_NE(forced.text.find("ehs/mode_command"), std::string::npos) << forced.text;
+  const ts::Output before = ctl("watcher", {"--json", "status"});
+  ASSERT_EQ(before.exit_code, 0) << before.text;
+  EXPECT_NE(before.text.find("\"commands_accepted\":0,\"commands_rejected\":0"), std::string::npos)
+      << before.text;
+  // The operator's estop arrives (so the observer's would have, unprotected).
+  const ts::Output op = ctl("op", {"estop"});
+  EXPECT_EQ(op.exit_code, 0) << op.text;
+  const ts::Output after = ctl("watcher", {"--json", "status"});
+  EXPECT_NE(after.text.find("\"commands_accepted\":1,"), std::string::npos) << after.text;
+  EXPECT_NE(after.text.find("\"mode\":\"ESTOP\""), std::string::npos) << after.text;
+  for (auto& s : services) s->stop(std::chrono::milliseconds(3000));
+}
+
+// The exact bytes of the doubles the plant and the filter published (the
+// sensor's x1 and the filtered p1 of every sample, from the run's trace).
+std::vector<std::string> known_payloads(const std::string& trace_csv) {
+  std::ifstream in(trace_csv);
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> names;
+  std::stringstream hs(header);
+  for (std::string n; std::getline(hs, n, ',');) names.push_back(n);
+  const auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
+  const std::size_t x1 = col("x1_meas"), p1 = col("p1_filt");
+  std::vector<std::string> out;
+  constexpr int kSkip = 10;  // the first samples are exact zeros
+  int k = 0;
+  for (std::string line; std::getline(in, line); ++k) {
+    if (k < kSkip) continue;
+    std::vector<std::string> cells;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    for (const std::size_t i : {x1, p1}) {
+      if (i >= cells.size()) continue;
+      const double v = std::stod(cells[i]);
+      out.emplace_back(reinterpret_cast<const char*>(&v), sizeof v);  // little endian, as CDR here
+    }
+  }
+  return out;
+}
+
+std::size_t occurrences(const std::string& haystack, const std::vector<std::string>& needles) {
+  std::size_t n = 0;
+  for (const std::string& s : needles) {
+    if (haystack.find(s) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+// Test 7: a capture of loopback UDP during an encrypted run holds none of
+// the samples' bytes; the same capture of an insecure run holds them.
+TEST_F(SecureRig, EncryptedPayloadsNeverAppearOnTheWire) {
+  ASSERT_EQ(std::system("command -v tcpdump >/dev/null"), 0) << "tcpdump missing (scripts/setup.sh)";
+  const ts::ScopedDir tmp;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", 0.5);
+  const std::string own_rig = tmp.path + "/udp.pbtxt";
+  ts::write_text(own_rig, "clock: LOCKSTEP\ntransport: UDP\nlocalhost_only: true\n"
+                           "timing { startup_timeout_s: 30 }\n");
+  std::map<bool, std::size_t> hits;
+  std::map<bool, std::size_t> known;
+  for (const bool secure : {true, false}) {
+    const std::string cap = tmp.path + (secure ? "/secure.pcap" : "/insecure.pcap");
+    const std::string cap_log = cap + ".log";
+    ChildProcess dump("tcpdump", {"timeout", "60", "tcpdump", "-i", "lo", "-U", "-n", "-w", cap, "udp"},
+                      cap_log);
+    for (int i = 0; i < 500 && ts::read_text(cap_log).find("listening on") == std::string::npos; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_NE(ts::read_text(cap_log).find("listening on"), std::string::npos) << ts::read_text(cap_log);
+    std::vector<std::string> extra = {"--rig", own_rig};
+    if (secure) extra.insert(extra.end(), {"--keystore", rig_ks(), "--protection", "encrypt"});
+    const ts::Output rig = rig_run(tmp.path, scenario, secure ? 176 : 177, extra);
+    dump.signal(SIGINT);  // tcpdump writes what it has and leaves
+    dump.stop(std::chrono::milliseconds(3000));
+    ASSERT_EQ(rig.exit_code, 0) << rig.text;
+    const std::vector<std::string> payloads = known_payloads(tmp.path + "/rig.csv");
+    known[secure] = payloads.size();
+    hits[secure] = occurrences(ts::read_text(cap), payloads);
+  }
+  EXPECT_GT(known[true], 500u);
+  EXPECT_EQ(hits[true], 0u) << "of " << known[true] << " known doubles, on the wire encrypted";
+  EXPECT_GT(hits[false], known[false] / 2) << "the insecure capture should hold them (the test can fail)";
+}
+
+// The local rig (localhost_only) is not discovered by a participant in
+// another network namespace joined by a veth pair; without localhost_only it is.
+TEST(LocalhostOnly, TheLocalRigIsNotDiscoveredFromAnotherHost) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root (ip netns)";
+  const ts::ScopedDir tmp;
+  const std::string id = std::to_string(getpid() % 100000);
+  const std::string ns = "ehs-peer-" + id, here = "ehsh" + id, there = "ehsp" + id;
+  const auto sh = [](const std::string& cmd) { return std::system((cmd + " >/dev/null 2>&1").c_str()); };
+  struct Cleanup {
+    std::string ns, here;
+    ~Cleanup() {
+      std::system(("ip netns del " + ns + " >/dev/null 2>&1").c_str());
+      std::system(("ip link del " + here + " >/dev/null 2>&1").c_str());
+    }
+  } cleanup{ns, here};
+  ASSERT_EQ(sh("ip netns add " + ns), 0) << "ip netns add failed";
+  ASSERT_EQ(sh("ip link add " + here + " type veth peer name " + there), 0);
+  ASSERT_EQ(sh("ip link set " + there + " netns " + ns), 0);
+  ASSERT_EQ(sh("ip addr add 10.201.7.1/24 dev " + here + " && ip link set " + here + " up"), 0);
+  const std::string in_ns = "ip netns exec " + ns + " ";
+  ASSERT_EQ(sh(in_ns + "ip addr add 10.201.7.2/24 dev " + there + " && " + in_ns + "ip link set " +
+               there + " up && " + in_ns + "ip link set lo up && " + in_ns +
+               "ip route add 224.0.0.0/4 dev " + there),
+            0);
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  std::map<bool, std::string> seen;
+  for (const bool local : {true, false}) {
+    const std::string own_rig = tmp.path + "/rig.pbtxt";
+    ts::write_text(own_rig, std::string("clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: ") +
+                                 (local ? "true" : "false") + "\n");
+    const int domain = local ? 178 : 179;
+    ChildProcess supervisor("ehs-supervisor",
+                            {ts::bin("ehs-supervisor"), "--scenario", scenario, "--rig", own_rig,
+                             "--domain", std::to_string(domain), "--duration", "4"},
+                            tmp.path + "/supervisor.log");
+    const ts::Output peer = ts::run({"ip", "netns", "exec", ns, EHS_INTRUDER_BIN, "--domain",
+                                     std::to_string(domain), "--qos", qos_file(), "--duration", "2.5"},
+                                    tmp.path + "/peer.log", 30);
+    supervisor.stop(std::chrono::milliseconds(3000));
+    seen[local] = line_of(peer.text, "participants discovered");
+  }
+  EXPECT_EQ(seen[true], "0") << "the localhost-only rig was discovered from the veth peer";
+  EXPECT_NE(seen[false], "0") << "control: without localhost_only the peer discovers it";
+}
+
+}  // namespace
+}  // namespace ehs::services
