@@ -21,6 +21,11 @@ add_dependencies(security_key_material_test ehs-security-docs)
 if(NOT TARGET ehs_rig_launcher)
   return()  # EHS_BUILD_DDS=OFF
 endif()
+ehs_add_test(security_settings_test
+  SOURCES security_settings_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 # The intruder of the integration tests: a Fast DDS program of our own with
 # the rig's topic names and QoS profiles (tests 1-4 of issue 10).
 add_executable(security-intruder security_intruder.cpp)

@@ -162,7 +162,7 @@ ts::Output rig_run(const std::string& dir, const std::string& scenario, int doma
 // ehs-sim's bit for bit.
 TEST_F(SecureRig, IntrudersOfEveryKindMoveNothing) {
   const ts::ScopedDir tmp;
-  const int domain = 170;
+  const int domain = 180;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
   Intruder none("none", domain, {}, tmp.path);
   Intruder other("other-ca", domain, identity_args(other_ks(), "supervisor"), tmp.path);
@@ -213,7 +213,7 @@ TEST_F(SecureRig, IntrudersOfEveryKindMoveNothing) {
 // against the insecure rig is matched and hears the loop.
 TEST_F(SecureRig, InsecureRigIsMatchedByTheIntruder) {
   const ts::ScopedDir tmp;
-  const int domain = 171;
+  const int domain = 181;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
   Intruder none("none", domain, {}, tmp.path);
   none.wait_running();
@@ -242,8 +242,8 @@ TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
     const char* protection;
     bool noisy;
     int domain;
-  } cases[] = {{"condition2_sudden_load.pbtxt", "sign", false, 172},
-               {"condition3_variation_load.pbtxt", "none", true, 173}};
+  } cases[] = {{"condition2_sudden_load.pbtxt", "sign", false, 182},
+               {"condition3_variation_load.pbtxt", "none", true, 183}};
   for (const auto& c : cases) {
     const ts::ScopedDir tmp;
     const std::string scenario = ts::scenario_file(tmp.path, c.condition, kRunS, c.noisy);
@@ -285,7 +285,7 @@ TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
       {rig_ks(), "nobody", rig_ks() + "/identities/nobody/cert.pem", "certificate missing"},
   };
   for (const auto& c : cases) {
-    const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--domain", "174",
+    const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--domain", "184",
                                   "--keystore", c.keystore, "--identity", c.identity},
                                  tmp.path + "/plant.log", 30);
     EXPECT_EQ(o.exit_code, kExitConfig) << o.text;
@@ -295,7 +295,7 @@ TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
     EXPECT_EQ(o.text.find("Cannot create participant"), std::string::npos) << o.text;
   }
   // The launcher, for itself, the same way (before any service starts).
-  const ts::Output o = rig_run(tmp.path, scenario, 174, {"--keystore", tampered});
+  const ts::Output o = rig_run(tmp.path, scenario, 184, {"--keystore", tampered});
   EXPECT_EQ(o.exit_code, kExitConfig) << o.text;
   EXPECT_NE(o.text.find(tampered + "/permissions.p7s: signature does not verify"), std::string::npos)
       << o.text;
@@ -307,7 +307,7 @@ TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
 // hand, real time, the supervisor operated (it waits for ehsctl).
 TEST_F(SecureRig, EhsctlObserverCannotCommandTheSupervisor) {
   const ts::ScopedDir tmp;
-  const int domain = 175;
+  const int domain = 185;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", 60);
   const std::string own_rig = tmp.path + "/rig.pbtxt";
   ts::write_text(own_rig,
@@ -409,7 +409,7 @@ TEST_F(SecureRig, EncryptedPayloadsNeverAppearOnTheWire) {
     ASSERT_NE(ts::read_text(cap_log).find("listening on"), std::string::npos) << ts::read_text(cap_log);
     std::vector<std::string> extra = {"--rig", own_rig};
     if (secure) extra.insert(extra.end(), {"--keystore", rig_ks(), "--protection", "encrypt"});
-    const ts::Output rig = rig_run(tmp.path, scenario, secure ? 176 : 177, extra);
+    const ts::Output rig = rig_run(tmp.path, scenario, secure ? 186 : 187, extra);
     dump.signal(SIGINT);  // tcpdump writes what it has and leaves
     dump.stop(std::chrono::milliseconds(3000));
     ASSERT_EQ(rig.exit_code, 0) << rig.text;
@@ -452,7 +452,7 @@ TEST(LocalhostOnly, TheLocalRigIsNotDiscoveredFromAnotherHost) {
     const std::string own_rig = tmp.path + "/rig.pbtxt";
     ts::write_text(own_rig, std::string("clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: ") +
                                  (local ? "true" : "false") + "\n");
-    const int domain = local ? 178 : 179;
+    const int domain = local ? 188 : 189;
     ChildProcess supervisor("ehs-supervisor",
                             {ts::bin("ehs-supervisor"), "--scenario", scenario, "--rig", own_rig,
                              "--domain", std::to_string(domain), "--duration", "4"},
