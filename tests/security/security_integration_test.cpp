@@ -189,13 +189,14 @@ TEST_F(SecureRig, IntrudersOfEveryKindMoveNothing) {
     EXPECT_EQ(mode.rfind("matched 0, sent ", 0), 0u) << rep;
     EXPECT_NE(mode, "matched 0, sent 0") << "the intruder sent no mode command at all: " << rep;
   }
-  // 3: a valid observer: its writers refused locally, while it does read.
+  // 3: a valid observer: its writers refused locally.
   const std::string& obs = r[observer.log];
   for (const char* w : {"ehs/valve_command writer", "ehs/valve_request writer", "ehs/mode_command writer"}) {
     EXPECT_EQ(line_of(obs, w), "refused locally") << obs;
   }
-  EXPECT_EQ(line_of(obs, "ehs/sensor_sample reader").rfind("matched 1,", 0), 0u)
-      << "the observer identity itself is valid and reads: " << obs;
+  // (Its reader is allowed; that the rig accepts an observer is
+  // EhsctlObserverCannotCommandTheSupervisor's status reads.)
+  EXPECT_NE(line_of(obs, "ehs/sensor_sample reader"), "refused locally") << obs;
   // 3, tampered: the observer with permissions of its own making passes its
   // own check, and the rig refuses it.
   const std::string& forg = r[forged.log];
