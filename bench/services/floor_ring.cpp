@@ -120,6 +120,7 @@ class FloorPlant {
     std::lock_guard<std::mutex> lock(mu_);
     monitor_.on_sample(cmd.stamp(), now_ns);
     if (cmd.stamp().seq() != k_) return;
+    if (!primed_) first_k_ = k_;  // counted from sample 0's command, as ehs-plant counts
     primed_ = true;
     if (!s_.lockstep) return;
     ++k_;
@@ -151,9 +152,10 @@ class FloorPlant {
     std::lock_guard<std::mutex> lock(mu_);
     return k_ >= s_.steps;
   }
-  std::uint64_t current_sample() const {
+  // Samples stepped since the handshake's command arrived.
+  std::uint64_t stepped() const {
     std::lock_guard<std::mutex> lock(mu_);
-    return k_;
+    return k_ - first_k_;
   }
   msg::TimingStats stats(std::int64_t now_ns) const {
     std::lock_guard<std::mutex> lock(mu_);
@@ -166,6 +168,7 @@ class FloorPlant {
   mutable std::mutex mu_;
   TopicMonitor monitor_;
   std::uint64_t k_ = 0;
+  std::uint64_t first_k_ = 0;
   bool primed_ = false;
   std::int64_t last_publish_ns_ = 0;
 };
@@ -187,8 +190,6 @@ int run_plant(const ServiceOptions& o, const LoopSettings& s, DdsParticipant& dd
     plant.poll(wall_clock_ns());
     std::this_thread::sleep_for(kLockstepPoll);
   }
-  // Counted as ehs-plant counts: the samples after the handshake's.
-  const std::uint64_t first_sample = plant.current_sample();
   const auto loop_start = std::chrono::steady_clock::now();
   auto next_housekeeping = loop_start;
   if (s.lockstep) {
@@ -213,7 +214,7 @@ int run_plant(const ServiceOptions& o, const LoopSettings& s, DdsParticipant& dd
     }
   }
   const double loop_s = elapsed_s(loop_start);
-  const std::uint64_t stepped = plant.current_sample() - first_sample;
+  const std::uint64_t stepped = plant.stepped();
   char rate[160];
   std::snprintf(rate, sizeof rate,
                 "stepped %llu samples in %.3f s after the start-up handshake (%.0f samples/s)",

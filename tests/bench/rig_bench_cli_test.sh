@@ -14,8 +14,8 @@ check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
 "$bench" --mode lockstep --seconds 1 --vs-floor 1 --domain $domain >"$tmp/out" 2>&1; rc=$?
 cat "$tmp/out"
 check "--vs-floor 1 exits 0" "[ $rc -eq 0 ]"
-check "the rig stepped every sample" "grep -A1 '^rig, pair 1:' '$tmp/out' | grep -q 'stepped 999 samples'"
-check "the floor stepped every sample" "grep -A1 '^floor, pair 1:' '$tmp/out' | grep -q 'stepped 999 samples'"
+check "the rig stepped every sample" "grep -A1 '^rig, pair 1:' '$tmp/out' | grep -q 'stepped 1000 samples'"
+check "the floor stepped every sample" "grep -A1 '^floor, pair 1:' '$tmp/out' | grep -q 'stepped 1000 samples'"
 check "the floor's plant judged its commands, none lost" "grep -A2 '^floor, pair 1:' '$tmp/out' | grep -Eq '@ ehs-plant: [0-9]+ received, .* 0 lost'"
 check "context switches per step for both" "[ \$(grep -c 'context switches per step (4 processes): [0-9]' '$tmp/out') -eq 2 ]"
 check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp/out' && grep -Eq '^ +med +[0-9]' '$tmp/out'"
