@@ -2,6 +2,7 @@
 // the domain (security/key_material.h), on keystores made by ehs-pki in the
 // test's own temporary directory (a throw-away CA each).
 #include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -176,6 +177,18 @@ TEST_F(KeyMaterial, EveryProtectionLevelHasItsSignedGovernance) {
                                                                         : "ENCRYPT")),
               std::string::npos);
   }
+}
+
+// `ehs-pki --help` is a question, not an error: the synopsis on stdout, exit 0
+// (the container image test asks every shipped program); a wrong call is.
+TEST(EhsPki, HelpPrintsTheSynopsisOnStdoutAndExitsZero) {
+  const std::string out = temp_dir() + "/help.out";
+  const int help = std::system((std::string(EHS_PKI) + " --help >" + out + " 2>/dev/null").c_str());
+  EXPECT_EQ(help, 0);
+  EXPECT_NE(read(out).find("issue ROLE NAME"), std::string::npos) << read(out);
+  const int wrong = std::system((std::string(EHS_PKI) + " frobnicate >/dev/null 2>&1").c_str());
+  ASSERT_TRUE(WIFEXITED(wrong));
+  EXPECT_EQ(WEXITSTATUS(wrong), 2);
 }
 
 }  // namespace
