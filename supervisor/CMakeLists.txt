@@ -4,6 +4,7 @@
 add_library(ehs_supervisor STATIC
   current_saturation.cpp
   fallback_position_hold.cpp
+  loop_watchdog.cpp
   measurement_monitor.cpp
   mode.cpp
   mode_machine.cpp

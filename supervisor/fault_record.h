@@ -11,6 +11,8 @@ enum class FaultCause : std::uint8_t {
   kRequestsMissed,    // the miss policy escalated to FAULT
   kMeasurementLost,   // no valid plant measurement within the timeout
   kEmergencyStop,     // an estop command
+  kPlantLost,         // the service's wall-clock watchdog: the plant stopped publishing
+  kFilterLost,        // the same for the filter (the controller's input)
 };
 
 struct FaultRecord {

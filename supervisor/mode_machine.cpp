@@ -97,8 +97,10 @@ std::string by(const ModeCommand* cmd) {
 std::string event_text(Event event, const MachineInputs& in, const ModeCommand* cmd,
                        const std::string& forced_law) {
   switch (event) {
-    case Event::kMeasurementLost: return "plant measurement lost";
-    case Event::kControllerLost: return "controller lost";
+    case Event::kMeasurementLost:
+      return in.plant_lost.empty() ? "plant measurement lost" : in.plant_lost;
+    case Event::kControllerLost:
+      return in.filter_lost.empty() ? "controller lost" : in.filter_lost;
     case Event::kRequestsMissedFault:
     case Event::kRequestsMissedHold:
       return in.missed_detail.empty() ? "valve requests missed" : in.missed_detail;
@@ -118,11 +120,13 @@ std::string event_text(Event event, const MachineInputs& in, const ModeCommand* 
   return "?";
 }
 
-FaultCause cause_of(Event event) {
+FaultCause cause_of(Event event, const MachineInputs& in) {
   switch (event) {
-    case Event::kControllerLost: return FaultCause::kControllerLost;
+    case Event::kControllerLost:
+      return in.filter_lost.empty() ? FaultCause::kControllerLost : FaultCause::kFilterLost;
     case Event::kRequestsMissedFault: return FaultCause::kRequestsMissed;
-    case Event::kMeasurementLost: return FaultCause::kMeasurementLost;
+    case Event::kMeasurementLost:
+      return in.plant_lost.empty() ? FaultCause::kMeasurementLost : FaultCause::kPlantLost;
     default: return FaultCause::kEmergencyStop;
   }
 }
@@ -158,7 +162,7 @@ std::string apply(MachineState& s, MachineEffects& out, std::size_t index, Event
       break;
     case Action::kLatchFault:
     case Action::kLatchEstop: {
-      const FaultRecord record{cause_of(event), in.t, what};
+      const FaultRecord record{cause_of(event, in), in.t, what};
       s.latched = record;
       out.new_fault = record;
       s.mode_reason = what;
@@ -203,6 +207,9 @@ std::string rejection(const MachineState& s, const ModeCommand& cmd, const Machi
       return verb + ": unknown law (known: " + join(laws_of(in)) + ")";
     }
     if (m.failed_guard == Guard::kRequestsFresh) {
+      if (!in.filter_lost.empty()) {
+        return verb + ": " + in.filter_lost + "; check that the filter is running";
+      }
       const std::string why = !in.controller_alive ? "controller lost"
                               : in.requests_detail.empty() ? "no fresh valid valve request"
                                                            : in.requests_detail;
@@ -211,6 +218,9 @@ std::string rejection(const MachineState& s, const ModeCommand& cmd, const Machi
   }
   if (is_latched(s.mode)) return verb + ": " + latched_text(s) + "; reset first";
   if (cmd.kind == CommandKind::kReset) return verb + ": nothing is latched (mode " + mode + ")";
+  if (s.mode == Mode::kInit && !in.plant_lost.empty()) {
+    return verb + ": " + in.plant_lost + " (mode INIT); check that the plant is running";
+  }
   if (s.mode == Mode::kInit) {
     return verb + ": no valid plant measurement yet (mode INIT); check that the plant publishes sensor samples";
   }

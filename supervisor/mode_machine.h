@@ -34,6 +34,10 @@ struct MachineInputs {
   double t = 0.0;                   // supervisor time, s
   bool measurement_valid = false;   // a valid plant measurement within the timeout
   bool controller_alive = true;
+  // The service's wall-clock verdicts (SupervisorInput): when set, the cause
+  // and text of measurement lost (plant_lost) or controller lost (filter_lost).
+  std::string plant_lost;
+  std::string filter_lost;
   bool requests_fresh = false;      // a valid request no older than max_age_s
   std::string requests_detail;      // why not fresh, e.g. "no valid valve request since t=1.000 s"
   MissEscalation missed = MissEscalation::kNone;

@@ -16,6 +16,13 @@ bool from_request(CommandSource s) {
   return s == CommandSource::kRequest || s == CommandSource::kHeldRequest;
 }
 
+LoopWatchdogSettings watchdog_settings(const config::SupervisorConfig& c,
+                                       const RigTimingSettings& t) {
+  const auto& w = c.loop_watchdog();
+  return {t.lockstep, t.period_ns, static_cast<std::int64_t>(w.plant_lost_periods()) * t.period_ns,
+          static_cast<std::int64_t>(w.filter_lost_periods()) * t.period_ns, t.samples};
+}
+
 }  // namespace
 
 RigPhase next_phase(RigPhase phase, RigEvent event) {
@@ -41,6 +48,7 @@ RigSupervisor::RigSupervisor(const config::SupervisorConfig& config, double curr
     : sup_(config, current_limit_ma),
       timing_(timing),
       out_(out),
+      watchdog_(watchdog_settings(config, timing)),
       phase_(start == RigStart::kOperated ? RigPhase::kOperated : RigPhase::kAwaitingFirstSample),
       request_law_(std::move(default_law)) {}
 
@@ -72,6 +80,8 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   in.measurement = sample.measurement;
   if (request) in.request = ValveRequest{request->u_ma, request->stamp.seq, request->stamp.sample_time_s};
   in.controller_alive = controller_alive();
+  in.plant_lost = watchdog_.plant_lost();
+  in.filter_lost = watchdog_.filter_lost();
   std::optional<Queued> in_flight;
   if (!queued_.empty()) {
     in_flight = std::move(queued_.front());
@@ -126,6 +136,11 @@ void RigSupervisor::step_and_answer(const Sensor& sample, const std::optional<Re
 
 void RigSupervisor::send(const RigValveCommand& c, std::int64_t now_ns) {
   last_sent_ = c;
+  emit(c, now_ns);
+}
+
+void RigSupervisor::emit(const RigValveCommand& c, std::int64_t now_ns) {
+  watchdog_.on_answered(c.stamp.seq, now_ns);
   out_.command(c, now_ns);
 }
 
@@ -143,7 +158,7 @@ void RigSupervisor::on_request(const RequestArrival& r, std::int64_t now_ns) {
   if (r.finite) {
     if (r.repeat && last_sent_ && last_sent_->stamp.seq == r.stamp.seq) {
       last_sent_->stamp = r.stamp;  // a re-send: the answer already given
-      out_.command(*last_sent_, now_ns);
+      emit(*last_sent_, now_ns);
       return;
     }
     if (r.too_late) return;  // the plant moved on
@@ -177,11 +192,12 @@ void RigSupervisor::first_sample(double t, std::int64_t now_ns) {
 }
 
 void RigSupervisor::on_sensor(const SensorArrival& s, std::int64_t now_ns) {
+  watchdog_.on_sensor(s.stamp.seq, now_ns);
   if (s.repeat) {
     // A lockstep re-send that this class answered itself (safe state): the same answer.
-    if ((phase_ == RigPhase::kStopped || !controller_alive()) && last_sent_ &&
+    if ((phase_ == RigPhase::kStopped || answers_alone()) && last_sent_ &&
         last_sent_->stamp.seq == s.stamp.seq) {
-      out_.command(*last_sent_, now_ns);
+      emit(*last_sent_, now_ns);
     }
     return;
   }
@@ -206,7 +222,23 @@ void RigSupervisor::on_sensor(const SensorArrival& s, std::int64_t now_ns) {
     return;
   }
   waiting_.reset();
-  if (!controller_alive()) answer_pending(now_ns);
+  if (answers_alone()) answer_pending(now_ns);
+}
+
+void RigSupervisor::on_filtered(std::uint64_t seq, std::int64_t now_ns) {
+  watchdog_.on_filtered(seq, now_ns);
+}
+
+void RigSupervisor::loop_verdict(std::int64_t now_ns) {
+  out_.status_changed(now_ns);
+  if (watchdog_.plant_lost().empty() && watchdog_.filter_lost().empty()) return;
+  if (!newest_ || !steps_samples(phase_)) return;
+  // Latch now, on the newest sample again (plant time stands still).
+  if (pending()) {
+    answer_pending(now_ns);
+  } else {
+    step(*newest_, std::nullopt, now_ns);
+  }
 }
 
 void RigSupervisor::on_command(const RigCommand& c, std::int64_t now_ns) {
@@ -239,7 +271,8 @@ void RigSupervisor::on_liveliness(bool alive, std::int64_t now_ns) {
 
 void RigSupervisor::poll(std::int64_t now_ns) {
   if (phase_ == RigPhase::kStopped) return;
-  if (timing_.lockstep && controller_alive() && phase_ == RigPhase::kStarted && stepped_seq_ &&
+  if (watchdog_.poll(now_ns)) loop_verdict(now_ns);
+  if (timing_.lockstep && !answers_alone() && phase_ == RigPhase::kStarted && stepped_seq_ &&
       pending() && now_ns - newest_->arrival_ns > timing_.stall_ns) {
     stalled_ = true;
     controller_lost("controller stalled: no valve request for the pending sample at " +

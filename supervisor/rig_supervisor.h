@@ -38,6 +38,7 @@
 
 #include "idl/ehs_supervisor.pb.h"
 #include "plant_sim/sensor_sample.h"
+#include "supervisor/loop_watchdog.h"
 #include "supervisor/run_join.h"
 #include "supervisor/supervisor.h"
 
@@ -148,6 +149,10 @@ struct RigTimingSettings {
   bool lockstep = true;
   std::int64_t stall_ns = 0;  // lockstep: how long the pending sample may wait for its request
   double join_window_s = 0.0;  // RigTiming.auto_run_join_window_s
+  // The loop watchdog's unit (SupervisorConfig.loop_watchdog counts periods of
+  // T) and the run's length; period_ns = 0 switches the watchdog off.
+  std::int64_t period_ns = 0;
+  std::uint64_t samples = 0;  // 0: unknown (every sample may have a successor)
 };
 
 class RigSupervisor {
@@ -167,8 +172,13 @@ class RigSupervisor {
   void on_request(const RequestArrival& r, std::int64_t now_ns);
   void on_command(const RigCommand& c, std::int64_t now_ns);
   void on_liveliness(bool alive, std::int64_t now_ns);
-  // Wall-clock watchdog (lockstep stall) and idle command handling; call every
-  // period or so.
+  // The filter's output (ehs/filtered_state) arrived: only its seq matters here.
+  void on_filtered(std::uint64_t seq, std::int64_t now_ns);
+  // Wall-clock watchdogs (plant lost, filter lost: loop_watchdog.h; lockstep
+  // stall) and idle command handling; call every period or so. A plant or
+  // filter judged lost is stepped at once (the newest sample again): FAULT,
+  // latched, with that cause; while the filter is lost every sensor sample is
+  // stepped on arrival, as with a lost controller.
   void poll(std::int64_t now_ns);
   // Deactivate: the valve to null with `reason`, answered on the newest sample.
   void stop(const std::string& reason, std::int64_t now_ns);
@@ -183,6 +193,7 @@ class RigSupervisor {
   Mode mode() const { return sup_.mode(); }
   std::string mode_reason() const;
   bool controller_alive() const { return liveliness_ && !stalled_; }
+  const LoopWatchdog& watchdog() const { return watchdog_; }
   RigStatus status() const;
 
  private:
@@ -213,12 +224,17 @@ class RigSupervisor {
   void answer_pending(std::int64_t now_ns);
   bool pending() const;  // the newest sample has not been stepped
   void send(const RigValveCommand& c, std::int64_t now_ns);
+  void emit(const RigValveCommand& c, std::int64_t now_ns);  // to the valve, watched
+  // Nothing answers the samples but this class (controller or filter lost).
+  bool answers_alone() const { return !controller_alive() || !watchdog_.filter_lost().empty(); }
+  void loop_verdict(std::int64_t now_ns);
   void handled(const Queued& q, const CommandAck& ack, std::int64_t now_ns);
   std::string with_verdict(const FaultRecord& f) const;
 
   Supervisor sup_;
   const RigTimingSettings timing_;
   RigOutputs& out_;
+  LoopWatchdog watchdog_;
   RigPhase phase_;
   std::optional<double> first_sample_t_;
   std::string stop_reason_;

@@ -138,7 +138,9 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
                                                  : out_.counters.measurements_out_of_order);
     }
   }
-  const bool measurement_valid = measurement_.valid_at(in.t);
+  // The service's wall-clock verdict overrides plant time (a dead plant's
+  // time stands still, so its newest sample never ages).
+  const bool measurement_valid = measurement_.valid_at(in.t) && in.plant_lost.empty();
 
   bool fresh = false;
   if (in.request) {
@@ -172,7 +174,9 @@ const SupervisorOutput& Supervisor::step(const SupervisorInput& in) {
   // 3. The mode machine.
   mi.t = in.t;
   mi.measurement_valid = measurement_valid;
-  mi.controller_alive = in.controller_alive;
+  mi.controller_alive = in.controller_alive && in.filter_lost.empty();
+  mi.plant_lost = in.plant_lost;
+  mi.filter_lost = in.filter_lost;
   mi.requests_fresh = requests_fresh;
   if (in.command && !requests_fresh) mi.requests_detail = requests_detail(in.t);
   mi.command = in.command;

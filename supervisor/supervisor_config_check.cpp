@@ -1,6 +1,8 @@
 #include "supervisor/supervisor_config_check.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <utility>
 #include <set>
 #include <sstream>
 
@@ -37,6 +39,18 @@ void check_supervisor_config(const config::SupervisorConfig& c, const std::strin
                               "value " + std::to_string(m.escalate_after_misses()) +
                                   " must be greater than miss_policy.tolerated_misses = " +
                                   std::to_string(m.tolerated_misses()));
+  }
+  const auto& w = c.loop_watchdog();
+  for (const auto& [name, periods] :
+       {std::pair<const char*, std::uint32_t>{"loop_watchdog.plant_lost_periods",
+                                              w.plant_lost_periods()},
+        {"loop_watchdog.filter_lost_periods", w.filter_lost_periods()}}) {
+    // One period is a single late sample; the watchdog must not fire on jitter.
+    if (periods < 2 || periods > 100000) {
+      throw config::ConfigError(origin, 0, name,
+                                "value " + std::to_string(periods) +
+                                    " is outside 2..100000 periods of the sample time");
+    }
   }
   std::set<std::string> seen;
   for (int i = 0; i < c.law_size(); ++i) {

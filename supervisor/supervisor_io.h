@@ -28,6 +28,12 @@ struct SupervisorInput {
   std::optional<ModeCommand> command;
   // The service's verdict on the controller (DDS liveliness, its own watchdog).
   bool controller_alive = true;
+  // The service's wall-clock verdicts (supervisor/loop_watchdog.h), empty when
+  // none. plant_lost: the measurement counts as lost whatever plant time says;
+  // filter_lost: the controller's input is gone, so the controller counts as
+  // lost. The text is the latched fault's cause ("plant lost: ...").
+  std::string plant_lost;
+  std::string filter_lost;
 };
 
 enum class CommandSource : std::uint8_t {

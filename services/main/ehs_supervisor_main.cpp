@@ -1,5 +1,6 @@
 // ehs-supervisor: the last writer before the valve. ehs/valve_request,
-// ehs/sensor_sample and ehs/mode_command in; ehs/valve_command,
+// ehs/sensor_sample, ehs/filtered_state (the loop watchdog: is the filter
+// there?) and ehs/mode_command in; ehs/valve_command,
 // ehs/supervisor_status and ehs/mode_ack out. The supervisor/ library behind
 // the topics (services/nodes/supervisor_node.h); operated with ehsctl
 // (docs/ehsctl.md) unless the rig config says supervisor_auto_run.
@@ -22,7 +23,7 @@ namespace ehs::services {
 namespace {
 
 constexpr const char* kName = topics::kServiceSupervisor;
-// The lockstep stall watchdog and the status run at this rate (timeouts are config).
+// The loop watchdog, the lockstep stall watchdog and the status run at this rate (timeouts are config).
 constexpr std::chrono::milliseconds kPoll{1};
 // The status also goes out on every change; this keeps ehsctl watch's counters fresh.
 constexpr std::int64_t kStatusPeriodNs = 100'000'000;
@@ -46,6 +47,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   auto sensors = dds.subscribe<msg::SensorSample>(
       topics::kSensorSample, TopicKind::kLoop,
       [&node](const msg::SensorSample& m, std::int64_t now) { node.on_sensor(m, now); });
+  auto filtered = dds.subscribe<msg::FilteredState>(
+      topics::kFilteredState, TopicKind::kLoop,
+      [&node](const msg::FilteredState& m, std::int64_t now) { node.on_filtered(m, now); });
   auto requests = dds.subscribe<msg::ValveRequest>(
       topics::kValveRequest, TopicKind::kLoopRequest,
       [&node](const msg::ValveRequest& m, std::int64_t now) { node.on_request(m, now); }, req_ev);
@@ -94,6 +98,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   node.enter_safe_state("supervisor stopped", wall_clock_ns());
   mode_commands.reset();
   requests.reset();
+  filtered.reset();
   sensors.reset();
   const std::int64_t now = wall_clock_ns();
   const msg::TimingStats rs = node.request_stats(now, true);

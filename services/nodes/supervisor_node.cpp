@@ -44,7 +44,8 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
       acks_(acks),
       rig_(scenario.supervisor(), scenario.controller().current_limit_ma(),
            supervisor::RigTimingSettings{settings.lockstep, settings.stall_ns,
-                                         auto_run_join_window_s},
+                                         auto_run_join_window_s, settings.period_ns,
+                                         settings.steps},
            start, default_law(scenario), *this),
       requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns),
       sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {}
@@ -139,6 +140,11 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) 
   rig_.on_sensor(supervisor::SensorArrival{from_msg(m.stamp()), services::from_msg(m),
                                            a == Arrival::kDuplicate},
                  now_ns);
+}
+
+void SupervisorNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  rig_.on_filtered(m.stamp().seq(), now_ns);
 }
 
 void SupervisorNode::on_command(const msg::ModeCommand& m, std::int64_t now_ns) {

@@ -1,8 +1,8 @@
 #pragma once
 // ehs-supervisor's node: moves samples between the topics and the pure
 // supervisor/rig_supervisor.h (pairing, start, miss and stall handling, stop;
-// read that header for the behaviour). msg::ValveRequest, msg::SensorSample
-// and msg::ModeCommand in; msg::ValveCommand, msg::SupervisorStatus and
+// read that header for the behaviour). msg::ValveRequest, msg::SensorSample,
+// msg::FilteredState and msg::ModeCommand in; msg::ValveCommand, msg::SupervisorStatus and
 // msg::ModeAck out. Here only: the arrival verdicts of each input topic
 // (TopicMonitor), the conversions, the message size limits. No DDS; time is
 // an argument.
@@ -33,10 +33,13 @@ class SupervisorNode : private supervisor::RigOutputs {
 
   void on_request(const msg::ValveRequest& m, std::int64_t now_ns);
   void on_sensor(const msg::SensorSample& m, std::int64_t now_ns);
+  // The filter's output: the loop watchdog's sign that the filter is there.
+  void on_filtered(const msg::FilteredState& m, std::int64_t now_ns);
   void on_command(const msg::ModeCommand& m, std::int64_t now_ns);
   void on_request_liveliness(bool alive, std::int64_t now_ns);
   void on_request_deadline(std::uint64_t total, std::int64_t now_ns);
-  // RigSupervisor::poll: the lockstep stall watchdog and idle command handling.
+  // RigSupervisor::poll: the loop watchdog (plant, filter lost), the lockstep
+  // stall watchdog and idle command handling.
   void poll(std::int64_t now_ns);
   // Deactivate: the valve to null with the given reason, answered on the newest sample.
   void enter_safe_state(const std::string& reason, std::int64_t now_ns);

@@ -154,3 +154,16 @@ ehs_add_test(services_qos_mismatch_test
   LABELS integration)
 target_compile_definitions(services_qos_mismatch_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_qos_mismatch_test ehs-rig ehs-sim)
+# Issue 11, finding 3: a dead plant or filter is a FAULT on the wall clock
+# (domain 231). Wall-clock timing, so serial (its tests share the domain).
+if(TARGET ehsctl)
+  add_executable(services_loop_watchdog_test loop_watchdog_integration_test.cpp)
+  target_include_directories(services_loop_watchdog_test PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(services_loop_watchdog_test PRIVATE ehs_rig_launcher GTest::gtest_main
+    ehs_warnings)
+  gtest_discover_tests(services_loop_watchdog_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS integration RUN_SERIAL TRUE)
+  target_compile_definitions(services_loop_watchdog_test PRIVATE ${EHS_RIG_TEST_DEFS}
+    EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+  add_dependencies(services_loop_watchdog_test ehs-rig ehs-sim ehsctl)
+endif()

@@ -1,0 +1,78 @@
+#pragma once
+// The rig supervisor's loop watchdog on its own (wall) clock: is the plant or
+// the filter still there? A dead producer sends nothing, so a check made only
+// when a sample arrives never fires, and a dead plant's time stands still, so
+// a timeout on plant time never fires either (issue 11, finding 3).
+//
+//   plant lost:  the plant owes the next sensor sample and sent none (no new
+//                sample, no re-send) for plant_lost_ns. It owes one in real
+//                time once the supervisor answered any sample (the plant
+//                then ticks every period), in lockstep once the newest
+//                sample was answered (before that the loop waits for the
+//                controller, which is the stall watchdog's business). Nothing
+//                is owed after the run's last sample (real time: within
+//                plant_lost_ns of it, since a plant that overran at the end
+//                skips its last samples unpublished).
+//   filter lost: a sensor sample the supervisor received has had no filtered
+//                state of its seq or later for filter_lost_ns. Judged only once
+//                the filter has been heard (its start-up is the start-up
+//                timeout's business).
+// A verdict needs two polls at least one period apart past the bound, so a
+// supervisor that was itself descheduled (its readers' samples still queued)
+// does not blame the plant. It clears when the producer is heard again.
+// Pure: time is an argument.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace ehs::supervisor {
+
+struct LoopWatchdogSettings {
+  bool lockstep = true;
+  std::int64_t period_ns = 0;       // T; 0: the watchdog is off (no period known)
+  std::int64_t plant_lost_ns = 0;   // LoopWatchdog.plant_lost_periods x T
+  std::int64_t filter_lost_ns = 0;  // LoopWatchdog.filter_lost_periods x T
+  std::uint64_t samples = 0;        // samples in the run (last seq samples-1); 0: unknown
+};
+
+class LoopWatchdog {
+ public:
+  explicit LoopWatchdog(const LoopWatchdogSettings& s) : s_(s) {}
+
+  // A sensor sample arrived (new or re-sent): the plant is there.
+  void on_sensor(std::uint64_t seq, std::int64_t now_ns);
+  // The supervisor answered sample seq (a valve command went out).
+  void on_answered(std::uint64_t seq, std::int64_t now_ns);
+  void on_filtered(std::uint64_t seq, std::int64_t now_ns);
+  // Judges at now; true when a verdict changed (set or cleared).
+  bool poll(std::int64_t now_ns);
+  // Forget the plant's progress: a new incarnation starts again at seq 0.
+  void restart_plant();
+
+  // "plant lost: no sensor sample for 12 ms of wall time after sample 1234", or empty.
+  const std::string& plant_lost() const { return plant_lost_; }
+  const std::string& filter_lost() const { return filter_lost_; }
+
+ private:
+  struct Bound {
+    std::optional<std::int64_t> suspect_ns;  // first poll past the bound
+  };
+  // Past `bound` since `since` at two polls a period apart.
+  bool confirmed(Bound& b, std::int64_t since, std::int64_t bound, std::int64_t now) const;
+  bool plant_owes() const;
+
+  LoopWatchdogSettings s_;
+  std::optional<std::uint64_t> sensor_seq_;    // newest sensor sample
+  std::int64_t plant_heard_ns_ = 0;            // newest sensor arrival
+  std::optional<std::uint64_t> answered_seq_;  // newest sample answered
+  std::int64_t answered_ns_ = 0;
+  std::optional<std::uint64_t> filtered_seq_;
+  std::optional<std::int64_t> unfiltered_since_ns_;  // a sample waits for its filtered state
+  Bound plant_bound_;
+  Bound filter_bound_;
+  std::string plant_lost_;
+  std::string filter_lost_;
+};
+
+}  // namespace ehs::supervisor

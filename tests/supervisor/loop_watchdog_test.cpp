@@ -1,0 +1,313 @@
+// The rig supervisor's loop watchdog on the wall clock (supervisor/loop_watchdog.h)
+// and what RigSupervisor does with its verdicts: a plant or filter that stops
+// publishing latches FAULT with its own cause within a bounded wall time, and
+// start is refused with it (issue 11, finding 3). Wall time is injected.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "supervisor/loop_watchdog.h"
+#include "supervisor/rig_supervisor.h"
+#include "supervisor_script.h"
+
+namespace ehs::supervisor {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kT = kMs;  // the sample period
+
+LoopWatchdogSettings settings(bool lockstep, std::uint64_t samples = 0) {
+  return {lockstep, kT, 10 * kT, 10 * kT, samples};
+}
+
+// Polls every period from `from` to `to` (inclusive); returns the first wall
+// time at which `lost` held, or -1.
+template <class Lost>
+std::int64_t first_verdict(LoopWatchdog& w, std::int64_t from, std::int64_t to, Lost lost) {
+  for (std::int64_t now = from; now <= to; now += kT) {
+    w.poll(now);
+    if (lost()) return now;
+  }
+  return -1;
+}
+
+TEST(LoopWatchdog, RealTimePlantThatStopsIsLostAfterTheBoundConfirmedAPeriodLater) {
+  LoopWatchdog w(settings(false));
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    w.on_sensor(k, static_cast<std::int64_t>(k) * kT);
+    w.on_answered(k, static_cast<std::int64_t>(k) * kT);
+    w.poll(static_cast<std::int64_t>(k) * kT);
+    ASSERT_TRUE(w.plant_lost().empty()) << k;
+  }
+  const std::int64_t last = 49 * kT;
+  const std::int64_t at = first_verdict(w, last, last + 100 * kT, [&] { return !w.plant_lost().empty(); });
+  // Past 10 periods at one poll, still past at the next: 12 periods.
+  EXPECT_EQ(at, last + 12 * kT);
+  EXPECT_EQ(w.plant_lost(), "plant lost: no sensor sample for 12.0 ms of wall time after sample 49");
+  // The plant is heard again: the verdict clears at the next poll.
+  w.on_sensor(50, at + kT);
+  EXPECT_TRUE(w.poll(at + kT));
+  EXPECT_TRUE(w.plant_lost().empty());
+}
+
+TEST(LoopWatchdog, ControlCaseAPlantThatKeepsPublishingIsNeverLost) {
+  LoopWatchdog w(settings(false));
+  // Jitter up to 9 periods between samples never trips a bound of 10.
+  std::int64_t now = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const std::int64_t gap = static_cast<std::int64_t>(k % 9 + 1) * kT;
+    now += gap;
+    w.on_sensor(k, now);
+    w.on_answered(k, now);
+    for (std::int64_t p = now; p < now + gap; p += kT) w.poll(p);
+    ASSERT_TRUE(w.plant_lost().empty()) << k;
+  }
+}
+
+TEST(LoopWatchdog, ADelayedPollAloneIsNotAVerdict) {
+  // The supervisor itself was descheduled for 30 ms: its first poll after it
+  // is past the bound, but the sample queued meanwhile arrives before the
+  // confirming poll.
+  LoopWatchdog w(settings(false));
+  w.on_sensor(0, 0);
+  w.on_answered(0, 0);
+  w.poll(30 * kT);
+  EXPECT_TRUE(w.plant_lost().empty());
+  w.on_sensor(1, 30 * kT + kT / 2);
+  w.poll(31 * kT);
+  EXPECT_TRUE(w.plant_lost().empty());
+}
+
+TEST(LoopWatchdog, LockstepPlantOwesASampleOnlyOnceItsNewestWasAnswered) {
+  LoopWatchdog w(settings(true));
+  w.on_sensor(0, 0);
+  // Waiting for the controller (not answered) is not the plant's fault.
+  EXPECT_EQ(first_verdict(w, 0, 100 * kT, [&] { return !w.plant_lost().empty(); }), -1);
+  w.on_answered(0, 100 * kT);
+  EXPECT_EQ(first_verdict(w, 100 * kT, 200 * kT, [&] { return !w.plant_lost().empty(); }),
+            112 * kT);
+}
+
+TEST(LoopWatchdog, NothingIsOwedAfterTheRunsLastSample) {
+  LoopWatchdog w(settings(true, 3));
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    w.on_sensor(k, static_cast<std::int64_t>(k) * kT);
+    w.on_answered(k, static_cast<std::int64_t>(k) * kT);
+  }
+  EXPECT_EQ(first_verdict(w, 2 * kT, 200 * kT, [&] { return !w.plant_lost().empty(); }), -1);
+}
+
+TEST(LoopWatchdog, RealTimeTailOfTheRunMayBeSkippedByAnOverrun) {
+  // 100 samples; the plant overran at the end and published up to 89 only:
+  // within plant_lost (10 periods) of the end, nothing is owed...
+  LoopWatchdog end(settings(false, 100));
+  end.on_sensor(89, 0);
+  end.on_answered(89, 0);
+  EXPECT_EQ(first_verdict(end, 0, 200 * kT, [&] { return !end.plant_lost().empty(); }), -1);
+  // ...further from it, a plant that stops is lost.
+  LoopWatchdog mid(settings(false, 100));
+  mid.on_sensor(88, 0);
+  mid.on_answered(88, 0);
+  EXPECT_EQ(first_verdict(mid, 0, 200 * kT, [&] { return !mid.plant_lost().empty(); }), 12 * kT);
+}
+
+TEST(LoopWatchdog, FilterThatStopsIsLostOnlyOnceHeard) {
+  LoopWatchdog w(settings(false));
+  // Never heard: its start-up is not this watchdog's business.
+  for (std::uint64_t k = 0; k < 30; ++k) {
+    w.on_sensor(k, static_cast<std::int64_t>(k) * kT);
+    w.poll(static_cast<std::int64_t>(k) * kT);
+  }
+  EXPECT_TRUE(w.filter_lost().empty());
+  // Heard, keeping up: fine; then it stops while sensor samples keep coming.
+  std::int64_t now = 30 * kT;
+  for (std::uint64_t k = 30; k < 60; ++k, now += kT) {
+    w.on_sensor(k, now);
+    w.on_filtered(k, now + kT / 4);
+    w.poll(now + kT / 2);
+    ASSERT_TRUE(w.filter_lost().empty()) << k;
+  }
+  std::int64_t at = -1;
+  for (std::uint64_t k = 60; k < 100 && at < 0; ++k, now += kT) {
+    w.on_sensor(k, now);
+    w.poll(now + kT / 2);
+    if (!w.filter_lost().empty()) at = now + kT / 2;
+  }
+  // Sample 60 (60 ms) is the first left unfiltered: past 10 ms at the poll of
+  // 70.5 ms, confirmed at 71.5.
+  EXPECT_EQ(at, 71 * kT + kT / 2);
+  EXPECT_EQ(w.filter_lost().rfind("filter lost: no filtered state for 11.5 ms", 0), 0u)
+      << w.filter_lost();
+  EXPECT_TRUE(w.plant_lost().empty());
+}
+
+TEST(LoopWatchdog, OffWithoutAPeriod) {
+  LoopWatchdog w(LoopWatchdogSettings{false, 0, 0, 0, 0});
+  w.on_sensor(0, 0);
+  w.on_answered(0, 0);
+  w.on_filtered(0, 0);
+  w.on_sensor(1, 0);
+  EXPECT_FALSE(w.poll(1'000'000 * kT));
+  EXPECT_TRUE(w.plant_lost().empty());
+  EXPECT_TRUE(w.filter_lost().empty());
+}
+
+// RigSupervisor with the watchdog on (period 1 ms, defaults of 10 periods).
+struct Outputs : RigOutputs {
+  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
+  void status_changed(std::int64_t) override { ++statuses; }
+  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
+  std::vector<RigValveCommand> commands;
+  int statuses = 0;
+  std::vector<RigAck> acks;
+};
+
+struct Rig {
+  explicit Rig(bool lockstep)
+      : rig(config::SupervisorConfig(), 10.0,
+            RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}, RigStart::kAutoRun, "narc",
+            out) {}
+  static LoopStamp stamp(std::uint64_t k) {
+    return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
+  }
+  void sensor(std::uint64_t k) {
+    plant::SensorSample m;
+    m.seq = k;
+    m.t = stamp(k).sample_time_s;
+    m.p1 = test::kNominalP1;
+    m.p2 = test::kNominalP2;
+    rig.on_sensor(SensorArrival{stamp(k), m, false}, now);
+  }
+  void request(std::uint64_t k, double u) {
+    RequestArrival r;
+    r.stamp = stamp(k);
+    r.u_ma = u;
+    r.law = "narc";
+    rig.on_request(r, now);
+  }
+  // k samples of a healthy loop, one per ms: sensor, filtered, request, poll.
+  void run(std::uint64_t n) {
+    for (std::uint64_t k = 0; k < n; ++k, now += kT) {
+      sensor(k);
+      rig.on_filtered(k, now);
+      request(k, 1.0);
+      rig.poll(now + kT / 2);
+    }
+  }
+  // Polls each period until the mode is FAULT; the wall time it took, or -1.
+  std::int64_t until_fault(std::int64_t limit) {
+    const std::int64_t from = now;
+    for (; now - from <= limit; now += kT) {
+      rig.poll(now);
+      if (rig.mode() == Mode::kFault) return now - from;
+    }
+    return -1;
+  }
+  void command(CommandKind kind) {
+    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false}, now);
+  }
+  Outputs out;
+  RigSupervisor rig;
+  std::int64_t now = 0;
+  std::uint64_t id = 0;
+};
+
+TEST(RigSupervisorLoopWatchdog, DeadPlantLatchesPlantLostWithinTwentyMsAndStartIsRefusedWithIt) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    Rig r(lockstep);
+    r.run(200);
+    ASSERT_EQ(r.rig.mode(), Mode::kRunning);
+    const std::int64_t took = r.until_fault(100 * kMs);
+    ASSERT_GE(took, 0) << "no fault";
+    EXPECT_LE(took, 20 * kMs);
+    const std::string reason = r.rig.fault_reason();
+    EXPECT_EQ(reason.rfind("plant lost: no sensor sample for", 0), 0u) << reason;
+    EXPECT_NE(reason.find("after sample 199 at t=0.199 s"), std::string::npos) << reason;
+    EXPECT_EQ(reason.find("valve request"), std::string::npos) << reason;
+    EXPECT_TRUE(r.rig.safe_state());
+    EXPECT_NE(r.rig.status().fault_history.find("plant lost"), std::string::npos);
+    // reset, arm, start: start is refused and says why (the plant is still gone).
+    const std::size_t before = r.out.acks.size();
+    for (CommandKind k : {CommandKind::kStart, CommandKind::kReset, CommandKind::kArm,
+                          CommandKind::kStart}) {
+      r.command(k);
+      r.now += 25 * kMs;  // the idle command wait
+      r.rig.poll(r.now);
+    }
+    ASSERT_EQ(r.out.acks.size(), before + 4);
+    const RigAck& first_start = r.out.acks[before];
+    EXPECT_FALSE(first_start.accepted);
+    EXPECT_NE(first_start.reason.find("fault latched (plant lost"), std::string::npos)
+        << first_start.reason;
+    EXPECT_TRUE(r.out.acks[before + 1].accepted);  // reset: to INIT, no measurement
+    EXPECT_EQ(r.out.acks[before + 1].mode_after, Mode::kInit);
+    EXPECT_FALSE(r.out.acks[before + 2].accepted);
+    EXPECT_NE(r.out.acks[before + 2].reason.find("plant lost"), std::string::npos)
+        << r.out.acks[before + 2].reason;
+    EXPECT_FALSE(r.out.acks[before + 3].accepted);
+    EXPECT_NE(r.out.acks[before + 3].reason.find("plant lost"), std::string::npos)
+        << r.out.acks[before + 3].reason;
+  }
+}
+
+TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    Rig r(lockstep);
+    r.run(200);
+    // The filter dies: sensor samples go on (real time: every period; lockstep:
+    // the pending one), no filtered state, so no request either.
+    const std::int64_t from = r.now;
+    std::uint64_t k = 200;
+    while (r.rig.mode() != Mode::kFault && r.now - from < 100 * kMs) {
+      if (!lockstep || r.out.commands.back().stamp.seq + 1 == k) r.sensor(k++);
+      r.rig.poll(r.now + kT / 2);
+      r.now += kT;
+    }
+    ASSERT_EQ(r.rig.mode(), Mode::kFault);
+    EXPECT_LE(r.now - from, 20 * kMs);
+    const std::string reason = r.rig.fault_reason();
+    EXPECT_EQ(reason.rfind("filter lost: no filtered state for", 0), 0u) << reason;
+    EXPECT_EQ(reason.find("missing"), std::string::npos) << reason;
+    // The rig keeps answering every sample, safe.
+    const std::size_t sent = r.out.commands.size();
+    r.sensor(k);
+    ASSERT_EQ(r.out.commands.size(), sent + 1);
+    EXPECT_EQ(r.out.commands.back().stamp.seq, k);
+    EXPECT_EQ(r.out.commands.back().u_ma, 0.0);
+  }
+}
+
+TEST(RigSupervisorLoopWatchdog, ControlCaseAHealthyLoopThatEndsIsNeverLost) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    config::SupervisorConfig c;
+    Outputs out;
+    RigSupervisor rig(c, 10.0, RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300},
+                      RigStart::kAutoRun, "narc", out);
+    std::int64_t now = 0;
+    for (std::uint64_t k = 0; k < 300; ++k, now += kT) {
+      plant::SensorSample m;
+      m.seq = k;
+      m.t = Rig::stamp(k).sample_time_s;
+      m.p1 = test::kNominalP1;
+      m.p2 = test::kNominalP2;
+      rig.on_sensor(SensorArrival{Rig::stamp(k), m, false}, now);
+      rig.on_filtered(k, now);
+      RequestArrival q;
+      q.stamp = Rig::stamp(k);
+      q.u_ma = 1.0;
+      q.law = "narc";
+      rig.on_request(q, now);
+      rig.poll(now + kT / 2);
+    }
+    for (int i = 0; i < 1000; ++i, now += kT) rig.poll(now);  // the run ended: nothing is owed
+    EXPECT_EQ(rig.mode(), Mode::kRunning) << rig.fault_reason();
+  }
+}
+
+}  // namespace
+}  // namespace ehs::supervisor
