@@ -9,10 +9,13 @@
 //              context switches per step, and the host's steal time over the
 //              run (a shared VM's figures depend on it)
 // --vs-floor N runs N pairs, rig then floor, alternated in one sitting, and
-// prints each pair and the medians with the ratio rig / floor.
+// prints each pair and the medians with the ratio rig / floor. --secure P
+// --vs-insecure N does the same for the secure rig against the insecure one,
+// with each rig's discovery time (ehs-rig start to all four services active).
 //
 //   rig_bench [--mode lockstep|realtime] [--seconds S] [--scenario FILE] [--domain N]
-//             [--rig FILE] [--floor | --vs-floor N] [--keep DIR]
+//             [--rig FILE] [--secure none|sign|encrypt]
+//             [--floor | --vs-floor N | --vs-insecure N] [--keep DIR]
 
 #include <unistd.h>
 
@@ -66,6 +69,7 @@ struct RunFigures {
   double steps_per_s = 0, loop_s = 0;
   unsigned long long stepped = 0, received = 0, too_late = 0, lost = 0;
   double p50_us = 0, p99_us = 0;
+  double active_s = 0;  // the rig's discovery and start-up (0: a floor run)
   std::map<std::string, ProcStats> services;
   double steal_pct = 0;
 
@@ -167,6 +171,8 @@ RunFigures run_rig(const Bench& b, const std::string& dir) {
     return f;
   }
   read_plant_log(dir + "/run/ehs-plant.log", f);
+  f.active_s = number_after(line_with(read_text(log), "all four services active after "),
+                            "all four services active after ");
   f.ok = f.stepped > 0;
   if (!f.ok) f.failure = "no 'stepped' line in " + dir + "/run/ehs-plant.log";
   return f;
@@ -211,6 +217,7 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
 
 void print_run(const char* what, const RunFigures& f) {
   std::printf("%s:\n  %s\n  %s\n", what, f.rate_line.c_str(), f.timing_line.c_str());
+  if (f.active_s > 0) std::printf("  all four services active %.2f s after ehs-rig started\n", f.active_s);
   std::printf("  %-15s %12s %12s %14s %14s\n", "service", "peak RSS MB", "CPU s", "CPU % of wall",
               "ctx switches");
   for (const auto& [svc, p] : f.services) {
@@ -238,26 +245,33 @@ double late_percent(const RunFigures& f) {
              : 0.0;
 }
 
-// The pair table: lockstep compares steps/s, real time the loop latency.
-void print_pairs(const Bench& b, const std::vector<std::pair<RunFigures, RunFigures>>& pairs) {
-  const bool lockstep = b.mode != "realtime";
-  std::printf("\nrig vs floor, %zu alternated pairs (%s, %s, %g s each):\n", pairs.size(),
-              b.mode.c_str(), b.rig_file.c_str(), b.seconds);
+// The pair table of runs a against runs b (rig / floor, secure / insecure):
+// lockstep compares steps/s, real time the loop latency.
+void print_pairs(const Bench& bench, const char* a, const char* b,
+                 const std::vector<std::pair<RunFigures, RunFigures>>& pairs) {
+  const bool lockstep = bench.mode != "realtime";
+  std::printf("\n%s vs %s, %zu alternated pairs (%s, %s, %g s each):\n", a, b, pairs.size(),
+              bench.mode.c_str(), bench.rig_file.c_str(), bench.seconds);
+  auto head = [](const char* who, const char* what) { return std::string(who) + " " + what; };
   if (lockstep) {
-    std::printf("  %4s %12s %12s %10s %12s %12s %8s %8s\n", "pair", "rig step/s", "floor step/s",
-                "rig/floor", "rig cs/step", "floor cs/st", "steal r", "steal f");
+    std::printf("  %4s %12s %12s %10s %12s %12s %8s %8s %9s %9s\n", "pair", head(a, "step/s").c_str(),
+                head(b, "step/s").c_str(), (std::string(a) + "/" + b).c_str(), head(a, "cs/st").c_str(), head(b, "cs/st").c_str(),
+                "steal a", "steal b", head(a, "disc s").c_str(), head(b, "disc s").c_str());
   } else {
-    std::printf("  %4s %9s %9s %7s %9s %9s %7s %8s %8s %8s %8s\n", "pair", "rig p50", "floor p50",
-                "ratio", "rig p99", "floor p99", "ratio", "rig lt%", "floor lt%", "rig cs", "floor cs");
+    std::printf("  %4s %9s %9s %7s %9s %9s %7s %8s %8s %8s %8s\n", "pair", head(a, "p50").c_str(),
+                head(b, "p50").c_str(), "ratio", head(a, "p99").c_str(), head(b, "p99").c_str(),
+                "ratio", head(a, "lt%").c_str(), head(b, "lt%").c_str(), head(a, "cs").c_str(),
+                head(b, "cs").c_str());
   }
   std::vector<double> c[8];
   int n = 0;
   for (const auto& [r, f] : pairs) {
     ++n;
     if (lockstep) {
-      std::printf("  %4d %12.0f %12.0f %10.3f %12.1f %12.1f %7.2f%% %7.2f%%\n", n, r.steps_per_s,
-                  f.steps_per_s, ratio(r.steps_per_s, f.steps_per_s), r.context_switches_per_step(),
-                  f.context_switches_per_step(), r.steal_pct, f.steal_pct);
+      std::printf("  %4d %12.0f %12.0f %10.3f %12.1f %12.1f %7.2f%% %7.2f%% %9.2f %9.2f\n", n,
+                  r.steps_per_s, f.steps_per_s, ratio(r.steps_per_s, f.steps_per_s),
+                  r.context_switches_per_step(), f.context_switches_per_step(), r.steal_pct,
+                  f.steal_pct, r.active_s, f.active_s);
       c[0].push_back(r.steps_per_s);
       c[1].push_back(f.steps_per_s);
       c[2].push_back(ratio(r.steps_per_s, f.steps_per_s));
@@ -296,7 +310,7 @@ int main(int argc, char** argv) {
   b.domain = 90;
   std::string scenario_name = "condition1_nominal.pbtxt", keep_dir;
   bool floor_only = false;
-  int pairs = 0;
+  int pairs = 0, secure_pairs = 0;
   app.add_option("--mode", b.mode, "lockstep or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
@@ -312,15 +326,24 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   auto* floor_flag = app.add_flag("--floor", floor_only,
                                   "Run the middleware's floor (floor_ring) instead of the rig");
-  app.add_option("--vs-floor", pairs, "Run N pairs, rig then floor, and print the ratios")
+  auto* vs_floor = app.add_option("--vs-floor", pairs, "Run N pairs, rig then floor, and print the ratios")
+                       ->check(CLI::PositiveNumber)
+                       ->excludes(floor_flag);
+  app.add_option("--vs-insecure", secure_pairs,
+                 "With --secure: run N pairs, secure rig then insecure rig, and print the ratios")
       ->check(CLI::PositiveNumber)
-      ->excludes(floor_flag);
+      ->excludes(floor_flag)
+      ->excludes(vs_floor);
   app.add_option("--keep", keep_dir,
                  "Keep the run's files (service logs, traces, rig log) in this new directory");
   CLI11_PARSE(app, argc, argv);
   if (!keep_dir.empty() && std::filesystem::exists(keep_dir)) {
     std::fprintf(stderr, "rig_bench: --keep %s: already exists (it would be overwritten)\n",
                  keep_dir.c_str());
+    return 2;
+  }
+  if (secure_pairs > 0 && b.secure.empty()) {
+    std::fprintf(stderr, "rig_bench: --vs-insecure needs --secure none|sign|encrypt\n");
     return 2;
   }
   if (b.rig_file.empty()) b.rig_file = b.mode == "realtime" ? "rig/realtime.pbtxt" : "rig/lockstep.pbtxt";
@@ -365,7 +388,20 @@ int main(int argc, char** argv) {
       if (check(f)) print_run(("floor, pair " + n).c_str(), f);
       if (status == 0) results.emplace_back(std::move(r), std::move(f));
     }
-    if (!results.empty()) print_pairs(b, results);
+    if (!results.empty()) print_pairs(b, "rig", "floor", results);
+  } else if (secure_pairs > 0) {
+    Bench insecure = b;
+    insecure.secure.clear();
+    std::vector<std::pair<RunFigures, RunFigures>> results;
+    for (int i = 1; i <= secure_pairs && status == 0; ++i) {
+      const std::string n = std::to_string(i);
+      RunFigures s = run_rig(b, b.dir + "/secure-" + n);
+      if (check(s)) print_run(("secure rig (" + b.secure + "), pair " + n).c_str(), s);
+      RunFigures r = run_rig(insecure, b.dir + "/insecure-" + n);
+      if (check(r)) print_run(("insecure rig, pair " + n).c_str(), r);
+      if (status == 0) results.emplace_back(std::move(s), std::move(r));
+    }
+    if (!results.empty()) print_pairs(b, "sec", "insec", results);
   } else {
     const RunFigures f = floor_only ? run_floor(b, b.dir + "/floor") : run_rig(b, b.dir + "/rig");
     if (check(f)) print_run(floor_only ? "floor" : "rig", f);

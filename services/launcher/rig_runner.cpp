@@ -162,7 +162,15 @@ void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
     if (!all_active) {
       all_active = true;
       for (const char* s : kLoopServices) all_active = all_active && reports.active(s);
-      if (all_active) procs.say("all four services active; running " + req.scenario.name() + " with " + req.law);
+      if (all_active) {
+        // Discovery, the secure handshakes and the start-up handshake, from
+        // ehs-rig's start: rig_bench reads it (docs/benchmarks.md).
+        char after[32];
+        std::snprintf(after, sizeof after, "%.2f",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+        procs.say(std::string("all four services active after ") + after + " s; running " +
+                  req.scenario.name() + " with " + req.law);
+      }
     }
     if (std::chrono::steady_clock::now() > deadline) {
       fail(req, procs, reports, "the run did not finish within " + std::to_string(timeout_s) + " s",

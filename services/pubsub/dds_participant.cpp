@@ -129,10 +129,11 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
   // shared segment, and when the process left first the sample was gone: 1
   // run in 8 lost the plant's final timing report though the writer had its
   // acknowledgement. Through the transport the reader holds its own copy.
-  // Under DDS-Security the payload must go through the crypto plugin.
-  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind) || rig_.security().enabled()) {
-    q.data_sharing().off();
-  }
+  // Under DDS-Security a signed or encrypted payload must go through the
+  // crypto plugin; with protection NONE the payload is in clear either way,
+  // and data-sharing delivers it only to readers that the access control
+  // matched (docs/security.md).
+  if (!data_sharing_allowed(kind)) q.data_sharing().off();
   return q;
 }
 
@@ -148,10 +149,14 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
     if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
     q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
   }
-  if (rig_.transport() == config::RigConfig::UDP || !is_loop(kind) || rig_.security().enabled()) {
-    q.data_sharing().off();
-  }
+  if (!data_sharing_allowed(kind)) q.data_sharing().off();
   return q;
+}
+
+bool DdsParticipant::data_sharing_allowed(TopicKind kind) const {
+  const bool payload_protected = rig_.security().enabled() &&
+                                 rig_.security().protection() != config::RigSecurity::NONE;
+  return rig_.transport() != config::RigConfig::UDP && is_loop(kind) && !payload_protected;
 }
 
 }  // namespace ehs::services

@@ -88,6 +88,9 @@ class DdsParticipant {
                                        eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind) const;
   eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind) const;
+  // Data-sharing (zero-copy shared segments) on this kind of topic: loop
+  // topics over shared memory whose payloads need no crypto plugin.
+  bool data_sharing_allowed(TopicKind kind) const;
 
   config::RigConfig rig_;
   std::string name_;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # rig_bench through its real command line: one short lockstep pair of the rig
-# and its floor (floor_ring) runs, both step every sample, and the pair table
-# and the per-run figures are printed; bad arguments are refused. Figures are
+# and its floor (floor_ring) runs, and one of the secure rig and the insecure
+# one; both step every sample, and the pair table and the per-run figures are
+# printed; bad arguments are refused. Figures are
 # not judged here (benchmarks, docs/benchmarks.md): only that they exist.
 set -u
 bench="$1"
@@ -20,6 +21,16 @@ check "the floor's plant judged its commands, none lost" "grep -A2 '^floor, pair
 check "context switches per step for both" "[ \$(grep -c 'context switches per step (4 processes): [0-9]' '$tmp/out') -eq 2 ]"
 check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp/out' && grep -Eq '^ +med +[0-9]' '$tmp/out'"
 check "each floor process is listed" "[ \$(grep -A8 '^floor, pair 1:' '$tmp/out' | grep -cE '^  ehs-(plant|filter|controller|supervisor) ') -eq 4 ]"
+
+"$bench" --mode lockstep --seconds 1 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
+cat "$tmp/sec"
+check "--secure sign --vs-insecure 1 exits 0" "[ $rc -eq 0 ]"
+check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 1:' '$tmp/sec' | grep -q 'stepped 1000 samples'"
+check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 1000 samples'"
+check "both rigs' discovery times" "[ \$(grep -cE 'all four services active [0-9]+[.][0-9]+ s after ehs-rig started' '$tmp/sec') -eq 2 ]"
+check "the secure pair table" "grep -q 'sec/insec' '$tmp/sec' && grep -Eq '^ +med +[0-9]' '$tmp/sec'"
+"$bench" --mode lockstep --seconds 1 --vs-insecure 1 >"$tmp/nosec" 2>&1; rc=$?
+check "--vs-insecure without --secure is refused" "[ $rc -eq 2 ] && grep -q 'needs --secure' '$tmp/nosec'"
 
 "$bench" --mode lockstep --seconds 1 --floor --vs-floor 1 >"$tmp/both" 2>&1; rc=$?
 check "--floor with --vs-floor is refused" "[ $rc -ne 0 ] && grep -q 'excludes' '$tmp/both'"

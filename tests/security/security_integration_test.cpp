@@ -237,11 +237,9 @@ TEST_F(SecureRig, InsecureRigIsMatchedByTheIntruder) {
 
 // Test 6 at the other protection levels and conditions, with ehs-rig's
 // throw-away keystore (--secure).
-// DISABLED after the merge onto main of 2026-12-17 15:40: the secure sign /
-// none runs' traces differed from ehs-sim's (the encrypted condition 1 run
-// in IntrudersOfEveryKindMoveNothing still equals it; the insecure rig's
-// three conditions too). Cause not found; open on issue 10.
-TEST_F(SecureRig, DISABLED_SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
+// (Protection none keeps data-sharing on the loop topics: this shows the
+// zero-copy path delivers the same samples.)
+TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
   const struct {
     const char* condition;
     const char* protection;
@@ -310,10 +308,7 @@ TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
 // role; forced past that check (a test-only flag) its command never reaches
 // the supervisor, while an operator's does. The four services started by
 // hand, real time, the supervisor operated (it waits for ehsctl).
-// DISABLED after the same merge: ehsctl with an observer identity got no
-// supervisor status within 10 s ("no supervisor answered"). Cause not
-// found; open on issue 10.
-TEST_F(SecureRig, DISABLED_EhsctlObserverCannotCommandTheSupervisor) {
+TEST_F(SecureRig, EhsctlObserverCannotCommandTheSupervisor) {
   const ts::ScopedDir tmp;
   const int domain = 185;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", 60);
