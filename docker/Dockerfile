@@ -31,9 +31,12 @@ FROM debian:bookworm-slim
 ENV DEBIAN_FRONTEND=noninteractive
 # Fast DDS 2.9 pulls libfastcdr1, libfoonathan-memory, libtinyxml2-9, libssl3;
 # spdlog is built against the shared libfmt9; protobuf is protobuf 3.21.
+# openssl: the binary ehs-pki runs (the compose rig's keystore step,
+# docs/security.md).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libfastrtps2.9 libfastcdr1 libprotobuf32 libspdlog1.10 libfmt9 libtinyxml2-9 libzstd1 \
+      openssl \
  && rm -rf /var/lib/apt/lists/*
 
 # The discovery server of fastdds-tools is one binary on libfastrtps; copying it

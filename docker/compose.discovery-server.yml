@@ -2,6 +2,13 @@
 # (fast-discovery-server from fastdds-tools, shipped in the image) and the
 # services as its clients (docs/containers.md).
 #
+# NOT SECURE, unlike compose.yml: Fast DDS 2.9.1 cannot run DDS-Security
+# through a discovery server (secure clients never match, with an insecure or
+# a secure server; docs/security.md, known limits). Anyone who reaches these
+# hosts' UDP ports can read and command the loop: use it only on a closed,
+# trusted network. Across hosts with credentials, use multicast discovery
+# with --keystore (README, "Security").
+#
 # Every container uses the host's network (network_mode: host): a participant
 # announces the addresses it can be reached at, and only the host's own
 # addresses are reachable from another host (a bridge network's are not).

@@ -4,6 +4,19 @@
 #   docker-compose -f docker/compose.yml up --build      (or: docker compose ...)
 #   docker-compose -f docker/compose.yml down -v
 #
+# Secure by default (DDS-Security, docs/security.md): the one-shot service
+# `keystore` runs first and, when the keystore directory (EHS_KEYSTORE_DIR,
+# default keystore/ at the repository root) has no keystore yet, makes one
+# with ehs-pki: the rig CA and one identity per container. It then writes
+# KEYSTORE/deploy/<identity>/, a keystore holding only the CA certificate, the
+# signed governance and permissions, and that one identity's key and
+# certificate; each container mounts its own, read-only, at /etc/ehs/keystore
+# and runs with --keystore (payloads encrypted: the rig file's security
+# protection, ENCRYPT by default). No container sees the CA key or another
+# role's key; a participant without the rig's credentials is never matched.
+# keystore/ is written by root in the keystore container (the CA key stays
+# root's, 0600); remove it with `sudo rm -rf keystore` to start afresh.
+#
 # Transport: UDP between containers, never shared memory. Each container has
 # its own IPC namespace, so Fast DDS data-sharing and the SHM transport (which
 # need one /dev/shm) would fall back badly; UDP also keeps every hop on the
@@ -23,6 +36,9 @@
 #   EHS_SCENARIO    scenario file (default condition1_nominal.pbtxt)
 #   EHS_GAINS       gains preset or ControllerConfig file (default stable, as ehs-sim)
 #   EHS_CONTROLLER  control law of ehs-controller: pid, drc or narc (default narc)
+#   EHS_KEYSTORE_DIR  host directory of the keystore (default ../keystore, i.e.
+#                   keystore/ at the repository root; .gitignore and
+#                   .dockerignore keep it out of git and of every image)
 #
 # Lifecycle: the plant runs the scenario and exits 0 when it is complete; the
 # other services run until stopped. restart: on-failure brings back a service
@@ -65,7 +81,36 @@ x-ehs-service: &ehs-service
     retries: 2
     start_period: 35s
 
+# The keystore step: no network, root only to write a directory that may belong
+# to anyone and to hand the deploy copies to the image's user (uid 10001);
+# docker/keystore-init.sh says what it writes. Idempotent: a keystore that
+# exists is kept, only its deploy copies are refreshed.
+x-keystore-step: &keystore-step
+  image: ${EHS_IMAGE:-ehs-rig:latest}
+  build:
+    context: ..
+    dockerfile: docker/Dockerfile
+  restart: "no"
+  network_mode: none
+  user: "0:0"
+  read_only: true
+  cap_drop: [ALL]
+  cap_add: [CHOWN, DAC_OVERRIDE, FOWNER]
+  security_opt: ["no-new-privileges:true"]
+  tmpfs: ["/tmp:size=1m"]
+  volumes:
+    - ${EHS_KEYSTORE_DIR:-../keystore}:/var/lib/ehs/keystore
+    - ./keystore-init.sh:/usr/local/lib/ehs/keystore-init.sh:ro
+  entrypoint: [bash, /usr/local/lib/ehs/keystore-init.sh, /var/lib/ehs/keystore]
+
 services:
+  # Identities: NAME:ROLE (configs/security/roles.pbtxt); each service uses the
+  # identity named after its role, ehsctl `operator`.
+  keystore:
+    <<: *keystore-step
+    command: [plant:plant, filter:filter, controller:controller, supervisor:supervisor,
+              operator:operator]
+
   supervisor:
     <<: *ehs-service
     command:
@@ -75,6 +120,11 @@ services:
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
       - --health-file=/run/ehs/healthy
+      - --keystore=/etc/ehs/keystore
+    volumes:
+      - ${EHS_KEYSTORE_DIR:-../keystore}/deploy/supervisor:/etc/ehs/keystore:ro
+    depends_on:
+      keystore: {condition: service_completed_successfully}
 
   controller:
     <<: *ehs-service
@@ -85,10 +135,14 @@ services:
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
       - --health-file=/run/ehs/healthy
+      - --keystore=/etc/ehs/keystore
       - --controller=${EHS_CONTROLLER:-narc}
       - --trace-out=/var/lib/ehs/recordings/controller.csv
     volumes:
+      - ${EHS_KEYSTORE_DIR:-../keystore}/deploy/controller:/etc/ehs/keystore:ro
       - recordings:/var/lib/ehs/recordings
+    depends_on:
+      keystore: {condition: service_completed_successfully}
 
   filter:
     <<: *ehs-service
@@ -99,6 +153,11 @@ services:
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
       - --health-file=/run/ehs/healthy
+      - --keystore=/etc/ehs/keystore
+    volumes:
+      - ${EHS_KEYSTORE_DIR:-../keystore}/deploy/filter:/etc/ehs/keystore:ro
+    depends_on:
+      keystore: {condition: service_completed_successfully}
 
   # Started last, right after the others (not after they are healthy: their
   # health needs the plant's samples). Sample 0 waits for the whole chain,
@@ -112,16 +171,24 @@ services:
       - --scenario=${EHS_SCENARIO:-condition1_nominal.pbtxt}
       - --gains=${EHS_GAINS:-stable}
       - --health-file=/run/ehs/healthy
+      - --keystore=/etc/ehs/keystore
       - --trace-out=/var/lib/ehs/recordings/plant.csv
     volumes:
+      - ${EHS_KEYSTORE_DIR:-../keystore}/deploy/plant:/etc/ehs/keystore:ro
       - recordings:/var/lib/ehs/recordings
-    depends_on: [supervisor, controller, filter]
+    depends_on:
+      keystore: {condition: service_completed_successfully}
+      supervisor: {condition: service_started}
+      controller: {condition: service_started}
+      filter: {condition: service_started}
 
   # Operator console, a one-off under the "tools" profile (never started by
   # `up`; docs/ehsctl.md):
   #   docker-compose -f docker/compose.yml run --rm ehsctl status
   #   docker-compose -f docker/compose.yml run --rm ehsctl reset   (then arm, start)
-  # Same network, domain and rig file as the services; no health file.
+  # Same network, domain and rig file as the services; no health file. As the
+  # identity `operator` (the keystore step made it); no dependency on the
+  # keystore step, so a one-off never re-runs it.
   ehsctl:
     <<: *ehs-service
     profiles: [tools]
@@ -131,7 +198,10 @@ services:
       - ehsctl
       - --rig=${EHS_RIG:-rig/realtime_udp_container.pbtxt}
       - --domain=${EHS_DOMAIN_ID:-0}
+      - --keystore=/etc/ehs/keystore
     command: [status]
+    volumes:
+      - ${EHS_KEYSTORE_DIR:-../keystore}/deploy/operator:/etc/ehs/keystore:ro
 
 networks:
   # The project's own bridge: no port is published, so nothing outside reaches

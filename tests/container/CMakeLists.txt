@@ -23,14 +23,21 @@ add_test(NAME container.compose_config
   COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} compose-config
     --source-dir ${CMAKE_SOURCE_DIR})
 
+# The rogue of issue 10's test 8: tests/security's intruder (no credentials),
+# run from this build tree in a container of the image (never shipped in it).
+set(intruder)
+if(TARGET security-intruder)
+  set(intruder --intruder $<TARGET_FILE:security-intruder>)
+endif()
+
 # The compose tests reuse the image container.image built in this ctest run
 # (fixture ehs_image: `ctest -R container.nominal` builds it first too).
-foreach(t nominal kill-controller disconnect restart)
+foreach(t nominal rogue-control kill-controller disconnect restart)
   string(REPLACE "-" "_" name ${t})
   add_test(NAME container.${name}
     COMMAND ${Python3_EXECUTABLE} ${EHS_CONTAINER_TEST} ${t}
       --source-dir ${CMAKE_SOURCE_DIR} --image ${EHS_CONTAINER_IMAGE}
-      --log-dir ${CMAKE_CURRENT_BINARY_DIR})
+      --log-dir ${CMAKE_CURRENT_BINARY_DIR} ${intruder})
   set_tests_properties(container.${name} PROPERTIES
     FIXTURES_REQUIRED ehs_image LABELS container SKIP_RETURN_CODE 77
     RESOURCE_LOCK docker_engine TIMEOUT 420)

@@ -6,11 +6,23 @@
       non-root user; ehs-sim writes a trace into a named volume on a private
       network; teardown leaves no container, network or volume behind.
   container_test.py compose-config --source-dir DIR
-      the compose files parse and name the services the rig needs.
-  container_test.py nominal --source-dir DIR [--image TAG]
+      the compose files parse and name the services the rig needs; in
+      compose.yml every rig service and ehsctl run with --keystore, wait for
+      the keystore step, and mount only their own identity, read-only.
+  container_test.py nominal --source-dir DIR [--image TAG] [--intruder BIN]
       docker/compose.yml in lockstep over UDP (rig/lockstep_udp.pbtxt), NARC on
-      the nominal scenario: the plant's record and the tracking metrics equal
-      ehs-sim's in-process run in the same image bit for bit.
+      the nominal scenario, secure from nothing: the keystore step makes the
+      keystore in an empty directory and each container mounts only its own
+      identity. With --intruder (tests/security's security-intruder, run in a
+      container of the image on the rig's network, no credentials) a rogue
+      answers every sensor sample with +8 mA on ehs/valve_command and sends
+      estop/start all along: it is never matched, the supervisor's status
+      counts no foreign command, and the plant's record and the tracking
+      metrics equal ehs-sim's in-process run in the same image bit for bit.
+  container_test.py rogue-control --source-dir DIR --intruder BIN
+      the control of the above: the same rogue against the same compose rig
+      run without --keystore (same rig file, 5 s scenario) is matched and
+      moves the plant (commands of exactly +8 mA in the plant's record).
   container_test.py kill-controller | disconnect | restart --source-dir DIR
       real time over UDP (rig/realtime_udp_container.pbtxt): the controller
       container is killed / cut off the network and reconnected (it leaves
@@ -74,6 +86,11 @@ MISSES_TO_FAULT = 1000
 SOURCE_REQUEST = 1
 SOURCE_HELD_REQUEST = 2
 SOURCE_SAFE_NULL = 3
+ROGUE_MA = 8.0                # tests/security/security_intruder.cpp kIntruderCurrentMa
+CONTROL_SCENARIO_S = 5
+KEYSTORE_MOUNT = "/etc/ehs/keystore"  # docker/compose.yml
+KEYSTORE_IDENTITIES = {"plant": "plant", "filter": "filter", "controller": "controller",
+                       "supervisor": "supervisor"}
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
 REALTIME_RIG = "rig/realtime_udp_container.pbtxt"
 
@@ -191,6 +208,44 @@ def test_compose_config(args):
             raise h.Failure("%s lacks services %s (has %s)"
                             % (name, missing, sorted(services)))
         h.log("%s: %s" % (name, " ".join(sorted(services))))
+    check_compose_secure(compose, os.path.join(docker_dir, "compose.yml"), env)
+
+
+def volume_spec(v):
+    """SOURCE:TARGET[:ro] of a volume, short (compose v1) or long (v2) form."""
+    if isinstance(v, str):
+        return v
+    return "%s:%s%s" % (v.get("source"), v.get("target"), ":ro" if v.get("read_only") else "")
+
+
+def check_compose_secure(compose, path, env):
+    """compose.yml as compose resolves it: secure by default, one identity
+    per container."""
+    import yaml  # PyYAML: docker-compose v1 depends on it
+    ks = "/nonexistent/ehs-keystore"
+    res = h.run(compose + ["-f", path, "--profile", "tools", "config"], RUN_TIMEOUT_S,
+                env=dict(env, EHS_KEYSTORE_DIR=ks))
+    spec = yaml.safe_load(res.stdout)["services"]
+    if "keystore" not in spec:
+        raise h.Failure("%s has no keystore step" % path)
+    wanted = dict(KEYSTORE_IDENTITIES, ehsctl="operator")
+    for service, identity in wanted.items():
+        s = spec[service]
+        argv = (s.get("entrypoint") or []) + (s.get("command") or [])
+        if "--keystore=" + KEYSTORE_MOUNT not in argv:
+            raise h.Failure("%s: %s runs without --keystore=%s: %s"
+                            % (path, service, KEYSTORE_MOUNT, argv))
+        mounts = [volume_spec(v) for v in s.get("volumes", [])]
+        mounts = [m for m in mounts if m.startswith(ks)]
+        if mounts != ["%s/deploy/%s:%s:ro" % (ks, identity, KEYSTORE_MOUNT)]:
+            raise h.Failure("%s: %s mounts %s of the keystore, expected only deploy/%s "
+                            "read-only" % (path, service, mounts, identity))
+        if service != "ehsctl" and \
+                s.get("depends_on", {}).get("keystore", {}).get("condition") \
+                != "service_completed_successfully":
+            raise h.Failure("%s: %s does not wait for the keystore step" % (path, service))
+    h.log("compose.yml: %s run with --keystore, each mounting only its own identity"
+          % " ".join(sorted(wanted)))
 
 
 class Rig:
@@ -214,9 +269,15 @@ class Rig:
             scenario = self.longer_scenario(args, duration_s)
             rig = "/etc/ehs/rig.pbtxt"
         t.add_project(self.compose + self.files, self.project)
+        # Secure from nothing: a keystore directory that does not exist yet.
+        self.keystore = os.path.join(os.path.abspath(args.log_dir), self.project, "keystore")
+        if os.path.lexists(self.keystore):
+            raise h.Failure("%s exists before the run" % self.keystore)
+        t.add_dir(self.keystore, args.image)
+        self.domain = domain
         self.env = dict(os.environ, EHS_IMAGE=args.image, EHS_RIG=rig,
                         EHS_DOMAIN_ID=str(domain), EHS_CONTROLLER="narc", EHS_GAINS="stable",
-                        EHS_SCENARIO=scenario)
+                        EHS_SCENARIO=scenario, EHS_KEYSTORE_DIR=self.keystore)
         self.t0 = time.monotonic()
 
     def longer_scenario(self, args, duration_s):
@@ -252,6 +313,32 @@ class Rig:
     def dc(self, *argv, timeout=RUN_TIMEOUT_S, check=True):
         return h.run(self.compose + self.files + ["-p", self.project] + list(argv),
                      timeout, check=check, env=self.env)
+
+    def insecure(self, args):
+        """The same services without --keystore (the control of the rogue
+        test only): an override file replacing their commands."""
+        import yaml  # PyYAML: docker-compose v1 depends on it
+        with open(self.file) as f:
+            spec = yaml.safe_load(f)
+        out = os.path.join(os.path.abspath(args.log_dir), self.project)
+        os.makedirs(out, exist_ok=True)
+        override = os.path.join(out, "compose.insecure.yml")
+        services = {}
+        for s in COMPOSE_SERVICES:
+            cmd = [a for a in spec["services"][s]["command"] if not a.startswith("--keystore")]
+            if len(cmd) != len(spec["services"][s]["command"]) - 1:
+                raise h.Failure("%s: service %s has no single --keystore argument" % (self.file, s))
+            services[s] = {"command": cmd}
+        with open(override, "w") as f:
+            yaml.safe_dump({"services": services}, f)
+        self.files += ["-f", override]
+
+    def create(self):
+        """Network and containers, nothing started (a rogue can join first).
+        --no-deps: compose v1 would otherwise wait for the keystore step,
+        which --no-start never runs; `up` runs it."""
+        self.dc("up", "--no-start", "--no-build", "--no-deps", *COMPOSE_SERVICES,
+                timeout=COMPOSE_UP_TIMEOUT_S)
 
     def up(self):
         self.dc("up", "-d", "--no-build", timeout=COMPOSE_UP_TIMEOUT_S)
@@ -348,10 +435,81 @@ def tracking_metrics(xd, x1):
     return max(err), sum(err) / len(err)
 
 
+class Rogue:
+    """security-intruder of the host's build tree in a container of the image
+    on the rig's network, without credentials (tests/security)."""
+
+    def __init__(self, t, rig, args):
+        self.name = t.name("rogue")
+        qos = "/opt/ehs/share/ehs/configs/qos/ehs_qos.xml"
+        argv = ["docker", "run", "-d", "--name", self.name] + t.labels()
+        argv += ["--network", "%s_rig" % rig.project, "--read-only", "--cap-drop", "ALL",
+                 "-v", "%s:/usr/local/bin/security-intruder:ro" % os.path.abspath(args.intruder),
+                 args.image, "security-intruder", "--domain", str(rig.domain), "--qos", qos]
+        h.run(argv, RUN_TIMEOUT_S)
+        h.log("[%s] rogue container %s on %s_rig, domain %d, no credentials"
+              % (rig.project, self.name, rig.project, rig.domain))
+
+    def stop(self):
+        """Stops it (SIGTERM: it reports) and returns {endpoint: (matched, count)};
+        an endpoint refused locally is (None, None)."""
+        h.run(["docker", "stop", "--time", "10", self.name], RUN_TIMEOUT_S)
+        out = h.run(["docker", "logs", self.name], RUN_TIMEOUT_S).stdout
+        h.log("rogue:\n" + out.strip())
+        report = {}
+        for m in re.finditer(r"^intruder: (\S+ (?:writer|reader)): (?:matched (\d+), \w+ (\d+)"
+                             r"|refused locally)", out, re.M):
+            report[m.group(1)] = ((int(m.group(2)), int(m.group(3))) if m.group(2) is not None
+                                  else (None, None))
+        for e in ("ehs/valve_command writer", "ehs/sensor_sample reader"):
+            if e not in report:
+                raise h.Failure("the rogue did not report its %s:\n%s" % (e, out))
+        return report
+
+
+def check_keystore_mounts(rig):
+    """Secure from nothing: the keystore step made the keystore, and each
+    container mounts only its own identity (no CA key, no other role's key),
+    read-only."""
+    st = rig.status("keystore")
+    if st[:2] != ("exited", 0):
+        raise h.Failure("keystore step: %s\n%s" % (st, rig.logs("keystore")))
+    if not os.path.isfile(os.path.join(rig.keystore, "ca", "ca.pem")):
+        raise h.Failure("no CA in %s after the keystore step" % rig.keystore)
+    for service, identity in KEYSTORE_IDENTITIES.items():
+        mounts = json.loads(rig.inspect(service, "{{json .Mounts}}"))
+        ks = [m for m in mounts if m["Destination"] == KEYSTORE_MOUNT]
+        deploy = os.path.join(rig.keystore, "deploy", identity)
+        if len(ks) != 1 or ks[0]["RW"] or os.path.realpath(ks[0]["Source"]) != os.path.realpath(deploy):
+            raise h.Failure("%s: keystore mount %s, expected %s read-only" % (service, ks, deploy))
+        other = [m["Source"] for m in mounts if m["Destination"] != KEYSTORE_MOUNT
+                 and os.path.realpath(m["Source"]).startswith(os.path.realpath(rig.keystore))]
+        if other:
+            raise h.Failure("%s mounts more of the keystore: %s" % (service, other))
+        files = sorted(os.path.relpath(os.path.join(d, f), deploy)
+                       for d, _, fs in os.walk(deploy) for f in fs)
+        ids = os.listdir(os.path.join(deploy, "identities"))
+        if ids != [identity] or any(f.endswith("ca.key") for f in files):
+            raise h.Failure("%s sees %s" % (service, files))
+        h.log("%s mounts %s read-only: %s" % (service, deploy, " ".join(files)))
+
+
+# Mode commands (the rogue's estop/start) and requests (its +8 mA) the
+# supervisor took or refused; faults it latched (an estop latches one).
+FOREIGN_COUNTERS = ("commands_accepted", "commands_rejected", "faults_latched",
+                    "rejected_non_finite", "rejected_out_of_range", "rejected_other")
+
+
 def test_nominal(args):
     h.require_engine()
     with h.TestRun("nominal") as t:
         rig = Rig(t, args, "nominal", LOCKSTEP_RIG, 61)
+        rogue = None
+        if args.intruder:
+            rig.create()
+            rogue = Rogue(t, rig, args)
+        else:
+            h.log("no --intruder: the rig runs without a rogue")
         rig.up()
         rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited",
                  LOCKSTEP_RUN_TIMEOUT_S)
@@ -360,6 +518,29 @@ def test_nominal(args):
             rig.dump()
             raise h.Failure("plant exited %d" % st[1])
         h.log("plant: %s" % [l for l in rig.logs("plant").splitlines() if "stepped" in l][-1:])
+        check_keystore_mounts(rig)
+        if rogue is not None:
+            # A writer's count is its write calls (mode commands go out every
+            # 50 ms whether matched or not); what matters is that nothing
+            # matched and no sensor sample reached it (so no +8 mA was sent).
+            report = rogue.stop()
+            matched = {e: v[0] for e, v in report.items() if v[0]}
+            heard = report["ehs/sensor_sample reader"][1]
+            sent = report["ehs/valve_command writer"][1]
+            if matched or heard or sent:
+                raise h.Failure("the rogue without credentials was matched (%s), heard %s "
+                                "sensor samples, sent %s valve commands" % (matched, heard, sent))
+            status = rig.ehsctl_status()
+            foreign = {c: status.get(c) for c in FOREIGN_COUNTERS if status.get(c) != 0}
+            if foreign:
+                raise h.Failure("supervisor status counts foreign commands %s: %s"
+                                % (foreign, status))
+            if status.get("safe_state") or status.get("fault_history"):
+                raise h.Failure("supervisor in a safe state or with a fault history after the "
+                                "run (the result cannot equal ehs-sim's): %s" % status)
+            h.log("supervisor status: mode %s, %s all 0, no fault (no operator command was "
+                  "sent: the rogue's estop/start never arrived)"
+                  % (status["mode"], ", ".join(FOREIGN_COUNTERS)))
         rig.dc("stop", "--timeout", "5", timeout=RUN_TIMEOUT_S)
         _, plant = read_csv(rig.read_recording("plant.csv"))
 
@@ -385,6 +566,35 @@ def test_nominal(args):
         if rig_m != sim_m:
             raise h.Failure("metrics differ: rig %r, ehs-sim %r" % (rig_m, sim_m))
         h.log("%d samples bit-exact; M = %.17g mm, mu = %.17g mm in both" % (n, rig_m[0], rig_m[1]))
+
+
+def test_rogue_control(args):
+    """The rogue of test_nominal against the same rig without credentials on
+    either side: matched, and the plant applies its +8 mA. So the secure run's
+    "never matched, no effect" can fail."""
+    h.require_engine()
+    if not args.intruder:
+        raise h.Skip("no --intruder (security-intruder is built with the security tests)")
+    with h.TestRun("roguectl") as t:
+        # The rig file of test_nominal (its timing gives the QoS the rogue
+        # offers and requests), a shorter scenario.
+        rig = Rig(t, args, "roguectl", LOCKSTEP_RIG, 65, CONTROL_SCENARIO_S)
+        rig.insecure(args)
+        rig.create()
+        rogue = Rogue(t, rig, args)
+        rig.up()
+        plant = finish_and_read(rig)
+        report = rogue.stop()
+        matched, sent = report["ehs/valve_command writer"]
+        heard = report["ehs/sensor_sample reader"][1]
+        rogue_u = [r for r in plant if float(r["u"]) == ROGUE_MA]
+        h.log("insecure rig: rogue matched %s plant(s), sent %s commands, heard %s samples; "
+              "%d of %d plant samples applied exactly %g mA"
+              % (matched, sent, heard, len(rogue_u), len(plant), ROGUE_MA))
+        if not matched or not sent or not heard:
+            raise h.Failure("the rogue was not matched by the insecure rig: %s" % report)
+        if not rogue_u:
+            raise h.Failure("the insecure rig's plant never applied the rogue's %g mA" % ROGUE_MA)
 
 
 def sources_after(plant, k):
@@ -596,7 +806,7 @@ def first_gap(plant, k_from, min_len):
 
 TESTS = {"image": test_image, "compose-config": test_compose_config, "nominal": test_nominal,
          "kill-controller": test_kill_controller, "disconnect": test_disconnect,
-         "restart": test_restart}
+         "restart": test_restart, "rogue-control": test_rogue_control}
 
 if __name__ == "__main__":
     sys.exit(h.main(TESTS, sys.argv[1:]))

@@ -139,6 +139,7 @@ class TestRun:
         self.run_id = "ehsct%d%s" % (os.getpid(), name.replace("-", "")[:12])
         self.host = socket.gethostname()
         self.projects = []  # (compose argv prefix, project name)
+        self.dirs = []      # (host directory, image) removed at teardown
         self.deadline = None
 
     def labels(self):
@@ -154,6 +155,12 @@ class TestRun:
 
     def add_project(self, compose_argv, project):
         self.projects.append((compose_argv, project))
+
+    def add_dir(self, path, image):
+        """A host directory the run's containers write (as root or uid 10001:
+        a keystore), removed at teardown; through a container of image when
+        this process may not remove it itself."""
+        self.dirs.append((path, image))
 
     def __enter__(self):
         install_interrupt_handlers()
@@ -197,6 +204,8 @@ class TestRun:
         for compose_argv, project in self.projects:
             run(compose_argv + ["-p", project, "down", "-v", "--remove-orphans",
                                 "--timeout", "5"], CLEANUP_TIMEOUT_S, check=False)
+        for path, image in self.dirs:
+            _remove_dir(path, image, self.labels())
         filters = ["%s=%s" % (LABEL_RUN, self.run_id)]
         filters += ["com.docker.compose.project=%s" % p for _, p in self.projects]
         for kind in ("container", "network", "volume"):
@@ -206,7 +215,19 @@ class TestRun:
         for kind in ("container", "network", "volume"):
             for flt in filters:
                 left += ["%s %s" % (kind, oid[:12]) for oid in _ids(kind, flt)]
+        left += ["directory %s" % p for p, _ in self.dirs if os.path.lexists(p)]
         return left
+
+
+def _remove_dir(path, image, labels):
+    if not os.path.lexists(path):
+        return
+    shutil.rmtree(path, ignore_errors=True)
+    if os.path.lexists(path):
+        parent, name = os.path.split(os.path.abspath(path))
+        run(["docker", "run", "--rm", "--user", "0:0", "--network", "none"] + labels
+            + ["-v", "%s:/parent" % parent, image, "rm", "-rf", "/parent/" + name],
+            CLEANUP_TIMEOUT_S, check=False)
 
 
 def _raise_interrupt(signum, _frame):
@@ -231,6 +252,7 @@ def main(tests, argv):
     parser.add_argument("--log-dir", default=".")
     parser.add_argument("--expect", action="append", default=[],
                         help="a program the image must ship (repeatable)")
+    parser.add_argument("--intruder", help="security-intruder binary of this build (a rogue)")
     parser.add_argument("--build-timeout", type=int,
                         default=int(os.environ.get("EHS_CONTAINER_BUILD_TIMEOUT", "1500")))
     args = parser.parse_args(argv)
