@@ -247,6 +247,22 @@ def check_compose_secure(compose, path, env):
     h.log("compose.yml: %s run with --keystore, each mounting only its own identity"
           % " ".join(sorted(wanted)))
 
+    # From a fresh clone (README): the default keystore is keystore/ at the
+    # repository root, which neither git nor an image build context takes in.
+    env = {k: v for k, v in env.items() if k != "EHS_KEYSTORE_DIR"}
+    res = h.run(compose + ["-f", path, "config"], RUN_TIMEOUT_S, env=env)
+    step = [volume_spec(v) for v in yaml.safe_load(res.stdout)["services"]["keystore"]["volumes"]]
+    root = os.path.realpath(os.path.join(os.path.dirname(path), ".."))
+    default = os.path.join(root, "keystore") + ":/var/lib/ehs/keystore"
+    if default not in [m[:-len(":rw")] if m.endswith(":rw") else m for m in step]:
+        raise h.Failure("%s: keystore step mounts %s, expected %s by default" % (path, step, default))
+    for ignore, entry in ((".gitignore", "/keystore/"), (".dockerignore", "keystore")):
+        with open(os.path.join(root, ignore)) as f:
+            if entry not in f.read().split():
+                raise h.Failure("%s does not list %s: the keystore could leave the host"
+                                % (ignore, entry))
+    h.log("default keystore %s/keystore, kept out of git and of the image context" % root)
+
 
 class Rig:
     """One docker/compose.yml project of a test run, driven with bounded calls."""
