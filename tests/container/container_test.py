@@ -73,6 +73,7 @@ CUT_OFF_RESTART_TIMEOUT_S = 40
 # A controller that restarted while still disconnected only rejoins after its
 # startup_timeout_s (30 s) and one more restart.
 REJOIN_HEALTHY_TIMEOUT_S = 80
+START_ATTEMPTS = 3           # ehsctl start refused for a late request (busy host)
 STANDBY_HOLD_S = 3           # a restarted supervisor must stay STANDBY this long untouched
 MIN_SUPERVISOR_GAP = 500     # samples without any fresh command: the supervisor was gone
 EXIT_CUT_OFF = 5             # services/app/service_shell.h kExitCutOff
@@ -420,10 +421,24 @@ class Rig:
             raise h.Failure("ehsctl --json status printed no JSON:\n" + res.stdout)
         return json.loads(lines[-1])
 
+    def start(self):
+        """`ehsctl start`, again (as an operator would) while the supervisor
+        refuses it only because the newest request came later than its
+        start window (1.5 ms) on a busy host; any other refusal fails."""
+        for attempt in range(START_ATTEMPTS):
+            res = self.ehsctl("start", check=False)
+            if res.returncode == 0:
+                return
+            if "no valid valve request within" not in res.stdout or attempt + 1 == START_ATTEMPTS:
+                raise h.Failure("ehsctl start refused (exit %d):\n%s"
+                                % (res.returncode, res.stdout[-1000:]))
+            time.sleep(1)
+
     def operate(self):
         """Clears the latched fault and runs again: reset, arm, start."""
-        for cmd in ("reset", "arm", "start"):
+        for cmd in ("reset", "arm"):
             self.ehsctl(cmd)
+        self.start()
 
     def dump(self):
         for s in COMPOSE_SERVICES:
@@ -777,8 +792,8 @@ def test_restart(args):
         if "mode STANDBY: joined a running loop" not in sup_log:
             raise h.Failure("supervisor log does not say it joined a running loop:\n"
                             + "\n".join(sup_log.splitlines()[-10:]))
-        for cmd in ("arm", "start"):
-            rig.ehsctl(cmd)
+        rig.ehsctl("arm")
+        rig.start()
         rig.wait_healthy(("supervisor",), RECOVER_TIMEOUT_S)
         plant = finish_and_read(rig)
 
