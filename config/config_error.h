@@ -1,11 +1,16 @@
 #pragma once
 // A configuration problem, with everything a person needs to fix it:
 // the file, the line (0 when unknown), the field path and the offending value.
+// Control bytes in the message are escaped (common/printable_text.h).
 
 #include <stdexcept>
 #include <string>
 
 namespace ehs::config {
+
+// A number as an error message quotes it (10 significant digits: the value
+// as written in a file, without binary noise).
+std::string config_value_text(double v);
 
 class ConfigError : public std::runtime_error {
  public:

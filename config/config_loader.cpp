@@ -1,11 +1,17 @@
 #include "config/config_loader.h"
 
+#include "config/current_limit.h"
+#include "controller/control_law_factory.h"
 #include "idl/ehs_options.pb.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <google/protobuf/descriptor.h>
 #include <google/protobuf/io/tokenizer.h>
@@ -35,12 +41,7 @@ class FirstErrorCollector : public pb::io::ErrorCollector {
   std::string message;
 };
 
-std::string format_value(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string format_value(double v) { return config_value_text(v); }
 
 // Where a field was written (1-based line), or 0 if it was not in the file.
 int line_of(const pb::TextFormat::ParseInfoTree* tree, const pb::FieldDescriptor* f, int index) {
@@ -77,7 +78,21 @@ struct Validator {
           cross_check(sub, subtree, indexed);
           continue;
         }
+        if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_STRING &&
+            f->options().GetExtension(control_law)) {
+          const std::string v =
+              f->is_repeated() ? r->GetRepeatedString(msg, f, k) : r->GetString(msg, f);
+          if (control::find_law(v) == nullptr) {
+            throw ConfigError(origin, line_of(tree, f, k), indexed,
+                              "unknown control law '" + v + "' (known: " +
+                                  control::known_law_names() + ")");
+          }
+          continue;
+        }
         if (f->cpp_type() != pb::FieldDescriptor::CPPTYPE_DOUBLE) continue;
+        // A field without a default that is not written means "not given"
+        // (ControllerConfig.current_limit_ma: follow the supervisor's).
+        if (!f->is_repeated() && !f->has_default_value() && !r->HasField(msg, f)) continue;
         const double v = f->is_repeated() ? r->GetRepeatedDouble(msg, f, k) : r->GetDouble(msg, f);
         const int line = line_of(tree, f, k);
         if (!std::isfinite(v)) {
@@ -98,6 +113,34 @@ struct Validator {
     }
   }
 
+  // Scheduled switches act at sample boundaries, one per sample, in time
+  // order, and go through the supervisor: only to a law it may select.
+  void check_law_switches(const Scenario& s, const pb::TextFormat::ParseInfoTree* tree) const {
+    const pb::FieldDescriptor* list = Scenario::descriptor()->FindFieldByName("law_switch");
+    const pb::FieldDescriptor* time = LawSwitch::descriptor()->FindFieldByName("time_s");
+    const pb::FieldDescriptor* law = LawSwitch::descriptor()->FindFieldByName("law");
+    const auto& allowed = s.supervisor().law();
+    double previous_k = -1.0;
+    for (int i = 0; i < s.law_switch_size(); ++i) {
+      const LawSwitch& sw = s.law_switch(i);
+      const pb::TextFormat::ParseInfoTree* sub = tree ? tree->GetTreeForNested(list, i) : nullptr;
+      const std::string name = "law_switch[" + std::to_string(i) + "]";
+      const double k = std::round(sw.time_s() / s.sample_time_s());
+      if (k <= previous_k) {
+        throw ConfigError(origin, line_of(sub, time, 0), name + ".time_s",
+                          "value " + format_value(sw.time_s()) +
+                              " is not at a later sample than the previous switch (switches act "
+                              "at sample boundaries, one per sample, in time order)");
+      }
+      previous_k = k;
+      if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), sw.law()) == allowed.end()) {
+        throw ConfigError(origin, line_of(sub, law, 0), name + ".law",
+                          "law '" + sw.law() +
+                              "' is not one the supervisor may select (supervisor.law)");
+      }
+    }
+  }
+
   // Rules that involve more than one field.
   void cross_check(const pb::Message& msg, const pb::TextFormat::ParseInfoTree* tree,
                    const std::string& path) const {
@@ -105,7 +148,23 @@ struct Validator {
       const pb::FieldDescriptor* f = msg.GetDescriptor()->FindFieldByName(field);
       return f ? line_of(tree, f, 0) : 0;
     };
-    const auto field = [&](const char* name) { return path + "." + name; };
+    const auto field = [&](const char* name) { return path.empty() ? name : path + "." + name; };
+    if (const auto* s = dynamic_cast<const Scenario*>(&msg)) {
+      const ControllerConfig& c = s->controller();
+      if (c.has_current_limit_ma() && c.current_limit_ma() > hard_current_limit_ma(*s)) {
+        const pb::TextFormat::ParseInfoTree* sub =
+            tree ? tree->GetTreeForNested(Scenario::descriptor()->FindFieldByName("controller"), -1)
+                 : nullptr;
+        throw ConfigError(origin,
+                          line_of(sub, ControllerConfig::descriptor()->FindFieldByName("current_limit_ma"), 0),
+                          "controller.current_limit_ma",
+                          "value " + format_value(c.current_limit_ma()) +
+                              " is above the supervisor's hard limit supervisor.current_limit_ma = " +
+                              format_value(hard_current_limit_ma(*s)) +
+                              " mA (the law's limit may only be lower)");
+      }
+      check_law_switches(*s, tree);
+    }
     if (const auto* p = dynamic_cast<const PlantParams*>(&msg)) {
       if (p->rod_diameter_m() >= p->bore_diameter_m()) {
         throw ConfigError(origin, line("rod_diameter_m"), field("rod_diameter_m"),
@@ -129,6 +188,30 @@ struct Validator {
   }
 };
 
+// Nothing but white space and comments from (line, column) (1-based, the
+// tokenizer's: a tab advances the column to the next multiple of 8) to the end.
+bool only_space_after(const std::string& text, int line, int column) {
+  std::size_t i = 0;
+  for (int l = 1; l < line && i < text.size(); ++i) {
+    if (text[i] == '\n') ++l;
+  }
+  for (int c = 1; c < column && i < text.size() && text[i] != '\n'; ++i) {
+    c = text[i] == '\t' ? c + 8 - (c - 1) % 8 : c + 1;
+  }
+  bool comment = false;
+  for (; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      comment = false;
+    } else if (ch == '#') {
+      comment = true;
+    } else if (!comment && ch != ' ' && ch != '\t' && ch != '\r') {
+      return false;
+    }
+  }
+  return true;
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "", "cannot open the file");
@@ -144,9 +227,17 @@ void parse_into(const std::string& text, const std::string& origin, pb::Message*
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&tree);
   if (!parser.ParseFromString(text, msg)) {
+    // The parser names the token it found; at the end of the text that is
+    // nothing ("Expected identifier, got: "), which tells a reader nothing.
+    std::string problem = errors.message;
+    if (only_space_after(text, errors.line, errors.column)) {
+      std::string expected = problem.substr(0, problem.find(", got"));
+      if (!expected.empty()) expected[0] = static_cast<char>(std::tolower(expected[0]));
+      problem = "unexpected end of file (" + expected + ")";
+    }
     throw ConfigError(origin + ":" + std::to_string(errors.line) + ":" +
                           std::to_string(errors.column),
-                      0, "", errors.message);
+                      0, "", problem);
   }
   Validator v{origin};
   v.check(*msg, &tree, "");
@@ -171,6 +262,36 @@ Scenario load_scenario(const std::string& path) {
   Scenario s;
   load_file(resolve_config_path(path), &s);
   return s;
+}
+
+namespace {
+
+// Clears in `target` every repeated field that `patch` sets, at any depth of
+// singular sub-messages both have, so a MergeFrom replaces those lists.
+void clear_repeated_given(const pb::Message& patch, pb::Message* target) {
+  const pb::Reflection* pr = patch.GetReflection();
+  const pb::Reflection* tr = target->GetReflection();
+  std::vector<const pb::FieldDescriptor*> given;
+  pr->ListFields(patch, &given);
+  for (const pb::FieldDescriptor* f : given) {
+    if (f->is_repeated()) {
+      tr->ClearField(target, f);
+    } else if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && tr->HasField(*target, f)) {
+      clear_repeated_given(pr->GetMessage(patch, f), tr->MutableMessage(target, f));
+    }
+  }
+}
+
+}  // namespace
+
+void apply_override(const std::string& text, const std::string& origin, Scenario* scenario) {
+  Scenario patch;
+  parse_text(text, origin, &patch);
+  Scenario merged = *scenario;
+  clear_repeated_given(patch, &merged);
+  merged.MergeFrom(patch);
+  validate(merged, origin);
+  *scenario = std::move(merged);
 }
 
 void apply_gains_preset(const std::string& path, Scenario* scenario) {

@@ -32,6 +32,13 @@ std::string gains_preset_file(const std::string& preset);
 // fields the scenario sets itself keep their values, the preset fills the rest.
 void apply_gains_preset(const std::string& path, Scenario* scenario);
 
+// Merges `text` (a Scenario in text format, named `origin` in errors) on top of
+// `scenario` and validates the result. A repeated field the override gives
+// replaces the scenario's list (`load { step { time_s: 5 } }` leaves one step,
+// not two); other fields merge as Protobuf does (set fields overwrite, nested
+// messages merge field by field).
+void apply_override(const std::string& text, const std::string& origin, Scenario* scenario);
+
 // Resolves a shipped file name ("condition1_nominal.pbtxt", "gains/paper.pbtxt"):
 // an existing path is returned as is; otherwise it is looked up in $EHS_CONFIG_DIR
 // and then in the source tree's configs/ folder.

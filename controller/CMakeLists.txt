@@ -10,6 +10,7 @@ add_library(ehs_controller STATIC
   adaptive_robust_controller.cpp
   control_law_factory.cpp
   control_law_switcher.cpp
+  law_schedule.cpp
 )
 target_include_directories(ehs_controller PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(ehs_controller PUBLIC ehs_proto ehs_common PRIVATE ehs_warnings)

@@ -74,8 +74,8 @@ LawId parse_law(std::string_view name) {
 }
 
 std::unique_ptr<ControlLaw> make_control_law(LawId id, const config::ControllerConfig& config,
-                                             double sample_time_s) {
-  return law_entry(id).make(config, config.current_limit_ma(), sample_time_s);
+                                             double current_limit_ma, double sample_time_s) {
+  return law_entry(id).make(config, current_limit_ma, sample_time_s);
 }
 
 }  // namespace ehs::control

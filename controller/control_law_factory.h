@@ -44,7 +44,9 @@ std::vector<std::string> control_law_names();
 // 'foo' (known: pid, drc, narc)"; the caller adds the file and line.
 LawId parse_law(std::string_view name);
 
+// current_limit_ma: the law's output saturation (config/current_limit.h
+// law_current_limit_ma: the controller's own limit, else the supervisor's).
 std::unique_ptr<ControlLaw> make_control_law(LawId id, const config::ControllerConfig& config,
-                                             double sample_time_s);
+                                             double current_limit_ma, double sample_time_s);
 
 }  // namespace ehs::control

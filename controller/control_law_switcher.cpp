@@ -3,10 +3,11 @@
 namespace ehs::control {
 
 ControlLawSwitcher::ControlLawSwitcher(const config::ControllerConfig& config,
-                                       double sample_time_s, LawId initial)
+                                       double current_limit_ma, double sample_time_s,
+                                       LawId initial)
     : active_(initial) {
   for (const ControlLawEntry& e : control_laws()) {
-    laws_.push_back(make_control_law(e.id, config, sample_time_s));
+    laws_.push_back(e.make(config, current_limit_ma, sample_time_s));
   }
 }
 

@@ -17,7 +17,10 @@ namespace ehs::control {
 
 class ControlLawSwitcher {
  public:
-  ControlLawSwitcher(const config::ControllerConfig& config, double sample_time_s, LawId initial);
+  // current_limit_ma: what every law saturates its output to
+  // (config/current_limit.h law_current_limit_ma).
+  ControlLawSwitcher(const config::ControllerConfig& config, double current_limit_ma,
+                     double sample_time_s, LawId initial);
 
   ControlOutput update(const FilteredState& x, const ReferenceSample& ref, double dt_s) {
     return laws_[index(active_)]->update(x, ref, dt_s);

@@ -1,11 +1,13 @@
 #include "dashboard_cli/dashboard_view.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "controller/control_law_factory.h"
+#include "controller/model_coefficients.h"
 #include "supervisor/mode.h"
 #include "services/topics/command_source.h"
 
@@ -85,6 +87,57 @@ std::string stats_json(const msg::TimingStats& s) {
          ",\"latency_p99_us\":" + num(s.latency_p99_us()) +
          ",\"latency_p999_us\":" + num(s.latency_p999_us()) +
          ",\"latency_max_us\":" + num(s.latency_max_us()) + "}";
+}
+
+// The tracking of one sample, all from its valve request.
+struct Tracking {
+  double xd_m;
+  double x1_m;     // the position the controller answered
+  double error_m;  // xd - x1
+};
+
+Tracking tracking(const msg::ValveRequest& r) {
+  const double x1 = r.xd() + r.z1();  // z1 = x1 - xd
+  return {r.xd(), x1, r.xd() - x1};
+}
+
+constexpr const char* kThetaNames[9] = {"a1", "a2", "a_g3", "a3", "a4", "a5", "a6", "a7", "a8"};
+
+// The nominal theta of the controller's model and the law's projection box.
+struct EstimateScale {
+  std::array<double, 9> nominal{};
+  double bound_fraction = 0.0;
+  bool adapts = false;  // the law has parameter estimates at all
+};
+
+EstimateScale estimate_scale(const msg::ValveRequest& r, const config::ControllerConfig& c) {
+  EstimateScale s;
+  const auto coefficients = control::ModelCoefficients::from(c.nominal_model());
+  std::size_t i = 0;
+  for (const auto* v : {&coefficients.ag, &coefficients.ah1, &coefficients.ah2}) {
+    for (const double a : *v) s.nominal[i++] = a;
+  }
+  if (const control::ControlLawEntry* law = control::find_law_id(r.law())) {
+    if (law->robust_gains != nullptr) {
+      s.adapts = true;
+      s.bound_fraction = law->robust_gains(c)->parameter_bound_fraction();
+    }
+  }
+  return s;
+}
+
+std::string estimates_text(const msg::ValveRequest& r, const config::ControllerConfig& c) {
+  const EstimateScale scale = estimate_scale(r, c);
+  if (!scale.adapts) return "estimates: none (" + law_text(static_cast<msg::ControlLawId>(r.law())) + ")\n";
+  std::string out = "estimates / nominal, bounds " + fmt("%.2f", 1.0 - scale.bound_fraction) +
+                    " .. " + fmt("%.2f", 1.0 + scale.bound_fraction) + ":";
+  for (std::size_t i = 0; i < 9; ++i) {
+    const double theta = r.theta()[i];
+    out += std::string(i % 3 == 0 ? "\n  " : "  ") + kThetaNames[i] + " ";
+    out += scale.nominal[i] != 0.0 ? fmt("%.4f", theta / scale.nominal[i])
+                                   : fmt("%.4g", theta) + " (nominal 0)";
+  }
+  return out + "\n  dhat " + fmt("%+.4g", r.dhat()) + " m/s^2\n";
 }
 
 std::string stats_table(const Snapshot& snap) {
@@ -218,7 +271,8 @@ std::string status_json(const msg::SupervisorStatus& s) {
          ",\"faults_latched\":" + u64(s.faults_latched()) + "}";
 }
 
-std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi) {
+std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi,
+                       const config::ControllerConfig& controller) {
   std::string out = ansi ? kClear : "----\n";
   const auto b = [&](const std::string& s) { return ansi ? kBold + s + kReset : s; };
   if (snap.status) {
@@ -235,24 +289,25 @@ std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi)
   }
   if (snap.request) {
     const msg::ValveRequest& r = *snap.request;
-    out += "xd " + fmt("%+9.3f", r.xd() * kMmPerM) + " mm";
-    if (snap.sensor) out += "   x1 " + fmt("%+9.3f", snap.sensor->x1() * kMmPerM) + " mm";
-    out += "   error " + fmt("%+8.4f", r.z1() * kMmPerM) + " mm   u_req " +
+    const Tracking k = tracking(r);
+    out += "sample " + u64(r.stamp().seq()) + " (controller): xd " +
+           fmt("%+9.4f", k.xd_m * kMmPerM) + " mm   x1 " + fmt("%+9.4f", k.x1_m * kMmPerM) +
+           " mm   error xd-x1 " + fmt("%+8.4f", k.error_m * kMmPerM) + " mm   u_req " +
            fmt("%+7.3f", r.u_ma()) + " mA\n";
-    out += "estimates: dhat " + fmt("%+.4g", r.dhat()) + "  theta [";
-    for (int i = 0; i < 9; ++i) out += (i ? " " : "") + fmt("%.4g", r.theta()[static_cast<std::size_t>(i)]);
-    out += "]\n";
-  } else if (snap.sensor) {
-    out += "x1 " + fmt("%+9.3f", snap.sensor->x1() * kMmPerM) + " mm   (no valve requests)\n";
-  }
-  if (snap.command) {
-    out += "u " + fmt("%+7.3f", snap.command->u_ma()) + " mA" +
-           (snap.command->limited() ? " (limited)" : "") + "  [" +
-           services::command_source_name(snap.command->source()) + "]\n";
+    out += estimates_text(r, controller);
   }
   if (snap.sensor) {
-    out += "p1 " + fmt("%.3f", snap.sensor->p1() * kMpaPerPa) + " MPa   p2 " +
-           fmt("%.3f", snap.sensor->p2() * kMpaPerPa) + " MPa\n";
+    out += "sample " + u64(snap.sensor->stamp().seq()) + " (plant):      x1 " +
+           fmt("%+9.4f", snap.sensor->x1() * kMmPerM) + " mm   p1 " +
+           fmt("%.3f", snap.sensor->p1() * kMpaPerPa) + " MPa   p2 " +
+           fmt("%.3f", snap.sensor->p2() * kMpaPerPa) + " MPa" +
+           (snap.request ? "" : "   (no valve requests)") + "\n";
+  }
+  if (snap.command) {
+    out += "sample " + u64(snap.command->stamp().seq()) + " (valve):      u " +
+           fmt("%+7.3f", snap.command->u_ma()) + " mA" +
+           (snap.command->limited() ? " (limited)" : "") + "  [" +
+           services::command_source_name(snap.command->source()) + "]\n";
   }
   out += "error trend (max |e| " + fmt("%.4f", trend.max_abs() * kMmPerM) + " mm): " +
          trend.sparkline() + "\n";
@@ -260,17 +315,23 @@ std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi)
   return out;
 }
 
-std::string watch_json(const Snapshot& snap) {
+std::string watch_json(const Snapshot& snap, const config::ControllerConfig& controller) {
   std::string out = "{\"status\":" + (snap.status ? status_json(*snap.status) : "null");
   if (snap.request) {
     const msg::ValveRequest& r = *snap.request;
-    out += ",\"xd\":" + num(r.xd()) + ",\"error\":" + num(r.z1()) + ",\"u_request_ma\":" +
-           num(r.u_ma()) + ",\"dhat\":" + num(r.dhat()) + ",\"theta\":[";
+    const Tracking k = tracking(r);
+    const EstimateScale scale = estimate_scale(r, controller);
+    out += ",\"request_seq\":" + u64(r.stamp().seq()) + ",\"xd\":" + num(k.xd_m) +
+           ",\"x1\":" + num(k.x1_m) + ",\"error\":" + num(k.error_m) +
+           ",\"u_request_ma\":" + num(r.u_ma()) + ",\"dhat\":" + num(r.dhat()) + ",\"theta\":[";
     for (int i = 0; i < 9; ++i) out += (i ? "," : "") + num(r.theta()[static_cast<std::size_t>(i)]);
-    out += "]";
+    out += "],\"theta_nominal\":[";
+    for (std::size_t i = 0; i < 9; ++i) out += (i ? "," : "") + num(scale.nominal[i]);
+    out += "],\"theta_bound_fraction\":" + num(scale.bound_fraction);
   }
   if (snap.sensor) {
-    out += ",\"x1\":" + num(snap.sensor->x1()) + ",\"p1\":" + num(snap.sensor->p1()) +
+    out += ",\"sensor_seq\":" + u64(snap.sensor->stamp().seq()) + ",\"sensor_x1\":" +
+           num(snap.sensor->x1()) + ",\"p1\":" + num(snap.sensor->p1()) +
            ",\"p2\":" + num(snap.sensor->p2());
   }
   if (snap.command) {

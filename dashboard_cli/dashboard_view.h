@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "idl/ehs_config.pb.h"
 #include "idl/ehs_topics.h"
 
 namespace ehs::dashboard {
@@ -24,7 +25,7 @@ struct Snapshot {
   std::map<std::pair<std::string, std::string>, msg::TimingStats> stats;
 };
 
-// Tracking error x1 - xd (m) over the last refreshes, oldest first.
+// Tracking error (m) over the last refreshes, oldest first.
 class ErrorTrend {
  public:
   explicit ErrorTrend(std::size_t length) : length_(length) {}
@@ -46,8 +47,15 @@ std::string command_name(msg::ModeCommandKind k);
 std::string status_text(const msg::SupervisorStatus& s);
 std::string status_json(const msg::SupervisorStatus& s);
 // `ehsctl watch`: one screen. ansi: clear the screen and highlight the mode.
-std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi);
-std::string watch_json(const Snapshot& snap);
+// The tracking line (xd, x1, error, u_req) comes from one message, the newest
+// valve request: x1 is the position the controller answered (xd + z1) and the
+// error is xd - x1 of that same sample, whose index the line names; the plant
+// and valve lines name their own samples. The estimates are shown as ratios
+// to the nominal values of `controller.nominal_model` with the projection
+// bounds (1 -+ parameter_bound_fraction) of the law that sent them.
+std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi,
+                       const config::ControllerConfig& controller = {});
+std::string watch_json(const Snapshot& snap, const config::ControllerConfig& controller = {});
 // `ehsctl faults`
 std::string faults_text(const msg::SupervisorStatus& s);
 std::string faults_json(const msg::SupervisorStatus& s);

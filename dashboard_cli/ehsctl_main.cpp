@@ -52,6 +52,7 @@ struct Options {
   double timeout_s = 5.0;
   int count = 0;          // watch: refreshes, 0 = until interrupted
   double period_s = 0.2;  // watch: refresh period (several times a second)
+  std::string scenario;   // watch: the nominal model and gains the estimates are read against
   std::string law;
   bool reset_estimates = false;
   std::string keystore;  // DDS-Security on with this keystore
@@ -112,6 +113,9 @@ int run(const std::string& cmd, const Options& o) {
   if (access(qos_file.c_str(), R_OK) != 0) {
     throw config::ConfigError(qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
   }
+  // Loaded (and checked) before joining the domain.
+  const config::ControllerConfig controller =
+      o.scenario.empty() ? config::ControllerConfig() : config::load_scenario(o.scenario).controller();
   DashboardClient client(rig, qos_file, cmd == "watch");
   const auto timeout = timeout_of(o);
 
@@ -162,7 +166,7 @@ int run(const std::string& cmd, const Options& o) {
   for (int i = 0; o.count == 0 || i < o.count; ++i) {
     const Snapshot s = client.snapshot();
     if (s.request) trend.add(s.request->z1());
-    print(o.json ? watch_json(s) + "\n" : watch_text(s, trend, ansi));
+    print(o.json ? watch_json(s, controller) + "\n" : watch_text(s, trend, ansi, controller));
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     std::this_thread::sleep_until(next);
   }
@@ -201,6 +205,9 @@ int main(int argc, char** argv) {
   watch->add_option("--period", o.period_s, "Seconds between refreshes")
       ->capture_default_str()
       ->check(CLI::Range(0.01, 60.0));
+  watch->add_option("--scenario", o.scenario,
+                    "The rig's scenario: estimates are shown as ratios to its controller's nominal "
+                    "model, with its bounds (default: the schema's nominal model and gains)");
   app.add_subcommand("arm", "STANDBY -> ARMED");
   app.add_subcommand("start", "ARMED or HOLD -> RUNNING (needs fresh controller requests)");
   app.add_subcommand("hold", "RUNNING -> HOLD (safe state, not latched)");

@@ -9,6 +9,9 @@
 #include <ostream>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
+
+#include "common/printable_text.h"
 
 #include "plant_sim/cylinder_model.h"
 #include "plant_sim/hydraulic_plant.h"
@@ -37,7 +40,23 @@ bool parse_number(std::string_view text, double* out) {
   return ec == std::errc() && ptr == end;
 }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) { return "'" + printable_text(s) + "'"; }
+
+std::vector<std::string_view> split_fields(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (;;) {
+    const auto comma = line.find(',');
+    fields.push_back(trim(line.substr(0, comma)));
+    if (comma == std::string_view::npos) return fields;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+// t is k*T for an integer k (within kSampleTimeTolerance of T).
+bool on_sample_grid(double t, double sample_time_s) {
+  const double k = std::round(t / sample_time_s);
+  return std::fabs(t - k * sample_time_s) <= kSampleTimeTolerance * sample_time_s;
+}
 
 std::string format_number(double v) {
   char buf[32];
@@ -54,32 +73,70 @@ void write_number(std::ostream& out, double v) {
 }  // namespace
 
 ValveSequence parse_valve_csv(std::istream& in, const std::string& origin,
-                              double current_limit_ma) {
+                              double current_limit_ma, double sample_time_s) {
   ValveSequence seq;
   std::string raw;
   int line_no = 0;
   bool first_content_line = true;
   int prev_line = 0;
+  // Without a header the columns are t,u in that order.
+  std::size_t t_column = 0;
+  std::size_t u_column = 1;
+  std::size_t columns = 2;
+  std::string layout = "'t,u'";
   while (std::getline(in, raw)) {
     ++line_no;
     const std::string_view line = trim(raw);
     if (line.empty() || line.front() == '#') continue;
-    const auto comma = line.find(',');
-    if (comma == std::string_view::npos || line.find(',', comma + 1) != std::string_view::npos) {
-      throw InputError(origin, line_no,
-                       "expected two columns 't,u', got " + quoted(line));
+    const std::vector<std::string_view> fields = split_fields(line);
+    if (first_content_line) {
+      first_content_line = false;
+      bool any_number = false;
+      for (const std::string_view f : fields) {
+        double unused = 0.0;
+        any_number = any_number || parse_number(f, &unused);
+      }
+      if (!any_number) {  // a header: the columns by name
+        const auto column = [&](std::string_view name) {
+          std::size_t found = fields.size();
+          for (std::size_t i = 0; i < fields.size(); ++i) {
+            if (fields[i] != name) continue;
+            if (found != fields.size()) {
+              throw InputError(origin, line_no,
+                               "column " + quoted(name) + " appears twice in the header " +
+                                   quoted(line));
+            }
+            found = i;
+          }
+          if (found == fields.size()) {
+            throw InputError(origin, line_no,
+                             "the header " + quoted(line) + " has no column " + quoted(name) +
+                                 " (expected columns named t (s) and u (mA), in any order)");
+          }
+          return found;
+        };
+        t_column = column("t");
+        u_column = column("u");
+        columns = fields.size();
+        layout = quoted(line);
+        continue;
+      }
     }
-    const std::string_view t_text = trim(line.substr(0, comma));
-    const std::string_view u_text = trim(line.substr(comma + 1));
+    if (fields.size() != columns) {
+      throw InputError(origin, line_no,
+                       "expected " + std::to_string(columns) + " columns " + layout + ", got " +
+                           quoted(line));
+    }
+    const std::string_view t_text = fields[t_column];
+    const std::string_view u_text = fields[u_column];
     double t = 0.0;
     double u = 0.0;
-    const bool t_ok = parse_number(t_text, &t);
-    const bool u_ok = parse_number(u_text, &u);
-    const bool header = first_content_line && !t_ok && !u_ok;
-    first_content_line = false;
-    if (header) continue;
-    if (!t_ok) throw InputError(origin, line_no, "t = " + quoted(t_text) + " is not a number");
-    if (!u_ok) throw InputError(origin, line_no, "u = " + quoted(u_text) + " is not a number");
+    if (!parse_number(t_text, &t)) {
+      throw InputError(origin, line_no, "t = " + quoted(t_text) + " is not a number");
+    }
+    if (!parse_number(u_text, &u)) {
+      throw InputError(origin, line_no, "u = " + quoted(u_text) + " is not a number");
+    }
     if (!std::isfinite(t)) {
       throw InputError(origin, line_no, "t = " + quoted(t_text) + " is not a finite number");
     }
@@ -87,6 +144,12 @@ ValveSequence parse_valve_csv(std::istream& in, const std::string& origin,
       throw InputError(origin, line_no, "u = " + quoted(u_text) + " is not a finite number");
     }
     if (t < 0.0) throw InputError(origin, line_no, "t = " + quoted(t_text) + " is negative");
+    if (!on_sample_grid(t, sample_time_s)) {
+      throw InputError(origin, line_no,
+                       "t = " + quoted(t_text) + " is not on the sample grid (a multiple of T = " +
+                           format_number(sample_time_s) +
+                           " s); the plant samples u only at those times");
+    }
     if (!seq.t_s.empty() && !(t > seq.t_s.back())) {
       throw InputError(origin, line_no,
                        "t = " + quoted(t_text) + " does not increase (previous row, line " +
@@ -98,19 +161,24 @@ ValveSequence parse_valve_csv(std::istream& in, const std::string& origin,
                        "u = " + quoted(u_text) + " mA exceeds the current limit of +-" +
                            format_number(current_limit_ma) + " mA");
     }
+    if (seq.t_s.empty() && t > 0.0) {
+      seq.warnings.push_back(origin + ":" + std::to_string(line_no) + ": the first row is at t = " +
+                             std::string(t_text) + " s: u = 0 mA (valve centred) before it");
+    }
     seq.t_s.push_back(t);
     seq.u_ma.push_back(u);
     prev_line = line_no;
   }
   if (in.bad()) throw InputError(origin, line_no, "read error");
-  if (seq.t_s.empty()) throw InputError(origin, 0, "no data rows (expected lines 't,u')");
+  if (seq.t_s.empty()) throw InputError(origin, 0, "no data rows (expected columns t and u)");
   return seq;
 }
 
-ValveSequence read_valve_csv(const std::string& path, double current_limit_ma) {
+ValveSequence read_valve_csv(const std::string& path, double current_limit_ma,
+                             double sample_time_s) {
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "cannot open the file for reading");
-  return parse_valve_csv(in, path, current_limit_ma);
+  return parse_valve_csv(in, path, current_limit_ma, sample_time_s);
 }
 
 void run_open_loop(const config::Scenario& scenario, const ValveSequence& u,
@@ -120,6 +188,12 @@ void run_open_loop(const config::Scenario& scenario, const ValveSequence& u,
   }
   const double T = scenario.sample_time_s();
   const double tol = kSampleTimeTolerance * T;
+  for (const double t : u.t_s) {
+    if (!on_sample_grid(t, T)) {
+      throw std::invalid_argument("run_open_loop: t = " + format_number(t) +
+                                  " s is not a multiple of the sample time");
+    }
+  }
   const auto last_k = static_cast<std::uint64_t>(std::floor((u.t_s.back() + tol) / T));
   HydraulicPlant plant(scenario.plant(), scenario.load());
 
@@ -139,12 +213,6 @@ void run_open_loop(const config::Scenario& scenario, const ValveSequence& u,
     trace_out.put('\n');
     if (k < last_k) plant.step(u_now, T);
   }
-}
-
-void run_open_loop(const config::Scenario& scenario, const std::string& input_csv,
-                   std::ostream& trace_out) {
-  run_open_loop(scenario, read_valve_csv(input_csv, scenario.controller().current_limit_ma()),
-                trace_out);
 }
 
 }  // namespace ehs::plant

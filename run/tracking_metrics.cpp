@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "common/math_constants.h"
+#include "common/number_text.h"
 
 namespace ehs::run {
 namespace {
@@ -87,6 +89,22 @@ TrackingMetrics TrackingMetricsAccumulator::result() const {
     m.phase_lag_deg = std::numeric_limits<double>::quiet_NaN();
   }
   return m;
+}
+
+std::string metrics_line(const std::string& scenario, const std::string& law,
+                         const TrackingMetrics& m) {
+  char text[256];
+  std::snprintf(text, sizeof text,
+                ": M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
+                "max|u| = %.3f mA, saturated = %.2f %%",
+                m.max_error_mm, m.mean_error_mm, m.phase_lag_deg, m.max_error_after_settle_mm,
+                m.max_abs_u_ma, m.saturated_percent);
+  return scenario + " " + law + text;
+}
+
+std::string exact_metrics_line(const TrackingMetrics& m) {
+  return "exact: M=" + exact_number(m.max_error_mm) + " mu=" + exact_number(m.mean_error_mm) +
+         " phi=" + exact_number(m.phase_lag_deg);
 }
 
 }  // namespace ehs::run

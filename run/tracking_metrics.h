@@ -9,6 +9,7 @@
 // current limit, and max |e| after the initial transient.
 
 #include <cstdint>
+#include <string>
 
 namespace ehs::run {
 
@@ -21,6 +22,14 @@ struct TrackingMetrics {
   double saturated_percent = 0.0;          // samples with |u| at the current limit
   std::uint64_t samples = 0;
 };
+
+// "<scenario> <law>: M = 0.1234 mm, mu = ..., saturated = 0.00 %": the line
+// ehs-sim run and ehs-rig run print.
+std::string metrics_line(const std::string& scenario, const std::string& law,
+                         const TrackingMetrics& m);
+// "exact: M=... mu=... phi=...", numbers that read back to the same bits
+// (tests compare the rig with ehs-sim through it).
+std::string exact_metrics_line(const TrackingMetrics& m);
 
 class TrackingMetricsAccumulator {
  public:

@@ -70,7 +70,8 @@ add_library(ehs_rig_launcher STATIC
   launcher/run_guardian.cpp
   launcher/run_records.cpp
   launcher/secure_rig.cpp
-  launcher/stale_shm.cpp)
+  launcher/stale_shm.cpp
+  launcher/work_dir.cpp)
 target_link_libraries(ehs_rig_launcher PUBLIC ehs_rig_dds ehs_sim_core PRIVATE ehs_warnings)
 add_executable(ehs-rig main/ehs_rig_main.cpp)
 target_link_libraries(ehs-rig PRIVATE ehs_rig_launcher ehs_warnings)

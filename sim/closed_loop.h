@@ -34,6 +34,7 @@ struct RunResult {
   std::string scenario;
   std::string law;
   TrackingMetrics metrics;
+  std::string active_law;  // the supervisor's at the end (after the scheduled switches)
 };
 
 // Runs the scenario with the named law ("pid", "drc", "narc"). Deterministic:

@@ -18,12 +18,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/output_file.h"
 #include "config/config_loader.h"
+#include "config/current_limit.h"
 #include "controller/control_law_factory.h"
 #include "plant_sim/open_loop.h"
 #include "recording/report/table1_figures.h"
 #include "recording/run_writer.h"
 #include "recording/sim_recorder.h"
+#include "run/tracking_metrics.h"
 #include "sim/closed_loop.h"
 #include "sim/table1.h"
 #include "sim/trace_writer.h"
@@ -32,12 +35,6 @@ namespace {
 
 constexpr int kExitUsage = 2;
 constexpr int kExitFailure = 1;
-
-std::ofstream open_output(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  return out;
-}
 
 ehs::recording::SimRunInfo run_info(const std::string& gains) {
   ehs::recording::SimRunInfo info;
@@ -75,14 +72,6 @@ void require_law(const std::string& law, const std::string& where) {
   }
 }
 
-void print_metrics(const ehs::sim::RunResult& r) {
-  const auto& m = r.metrics;
-  std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
-              "max|u| = %.3f mA, saturated = %.2f %%\n",
-              r.scenario.c_str(), r.law.c_str(), m.max_error_mm, m.mean_error_mm,
-              m.phase_lag_deg, m.max_error_after_settle_mm, m.max_abs_u_ma, m.saturated_percent);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,14 +106,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   run->add_option("--override", overrides,
                   "Scenario fields in text format merged on top, e.g. "
-                  "'controller { narc { eta3: 4.6e-3 } }' (repeatable)");
+                  "'controller { narc { eta3: 4.6e-3 } }' (repeatable, applied in order). "
+                  "A repeated field given here replaces the scenario's list: "
+                  "'load { step { time_s: 5 } }' leaves that one step");
   run->add_option("--out", out_file, "Trace CSV to write")->required();
   std::string record_file;
   run->add_option("--record", record_file, "Also write a recording (for ehs-report)");
 
   std::string input_file;
   auto* open_loop = app.add_subcommand("open-loop", "Drive the plant with a valve-current CSV (t, u)");
-  open_loop->add_option("--input", input_file, "CSV with columns t (s), u (mA)")->required();
+  open_loop->add_option("--input", input_file,
+                        "CSV with a header naming columns t (s) and u (mA), any order, others "
+                        "ignored; times on the sample grid")
+      ->required();
   open_loop->add_option("--scenario", scenario_file, "Scenario for the plant and sample time")
       ->capture_default_str();
   open_loop->add_option("--out", out_file, "Trace CSV to write")->required();
@@ -169,37 +163,37 @@ int main(int argc, char** argv) {
       ehs::config::apply_gains_preset(ehs::config::gains_preset_file(gains), &scenario);
       if (noise) scenario.mutable_sensor()->set_noise_enabled(true);
       for (std::size_t i = 0; i < overrides.size(); ++i) {
-        ehs::config::Scenario patch;
-        ehs::config::parse_text(overrides[i], "--override #" + std::to_string(i + 1), &patch);
-        scenario.MergeFrom(patch);
-        ehs::config::validate(scenario, "--override #" + std::to_string(i + 1));
+        ehs::config::apply_override(overrides[i], "--override #" + std::to_string(i + 1),
+                                    &scenario);
       }
-      auto out = open_output(out_file);
-      ehs::sim::TraceWriter writer(out);
-      std::unique_ptr<RunRecording> rec;
-      ehs::run::SampleCallback record;
-      if (!record_file.empty()) {
-        rec = std::make_unique<RunRecording>(record_file, scenario, law, run_info(gains));
-        record = rec->callback();
-      }
-      ehs::sim::RunOptions options;
-      options.on_sample = [&writer, &record](const ehs::run::LoopSample& s) {
-        writer.write(s);
-        if (record) record(s);
-      };
-      const auto result = ehs::sim::run_closed_loop(scenario, law, options);
-      if (rec) rec->finish();
-      out.flush();
-      if (!out) throw std::runtime_error(out_file + ": write failed");
-      print_metrics(result);
+      ehs::sim::RunResult result;
+      ehs::write_file(out_file, [&](std::ostream& out) {
+        ehs::sim::TraceWriter writer(out);
+        std::unique_ptr<RunRecording> rec;
+        ehs::run::SampleCallback record;
+        if (!record_file.empty()) {
+          rec = std::make_unique<RunRecording>(record_file, scenario, law, run_info(gains));
+          record = rec->callback();
+        }
+        ehs::sim::RunOptions options;
+        options.on_sample = [&writer, &record](const ehs::run::LoopSample& s) {
+          writer.write(s);
+          if (record) record(s);
+        };
+        result = ehs::sim::run_closed_loop(scenario, law, options);
+        if (rec) rec->finish();
+      });
+      std::printf("%s\n", ehs::run::metrics_line(result.scenario, result.law, result.metrics).c_str());
       return 0;
     }
     if (open_loop->parsed()) {
       const auto scenario = ehs::config::load_scenario(scenario_file);
-      auto out = open_output(out_file);
-      ehs::plant::run_open_loop(scenario, input_file, out);
-      out.flush();
-      if (!out) throw std::runtime_error(out_file + ": write failed");
+      // The input is read and checked before the output file exists.
+      const ehs::plant::ValveSequence u = ehs::plant::read_valve_csv(
+          input_file, ehs::config::hard_current_limit_ma(scenario), scenario.sample_time_s());
+      for (const std::string& w : u.warnings) std::cerr << "ehs-sim: warning: " << w << "\n";
+      ehs::write_file(out_file,
+                      [&](std::ostream& out) { ehs::plant::run_open_loop(scenario, u, out); });
       return 0;
     }
   } catch (const ehs::config::ConfigError& e) {

@@ -6,6 +6,7 @@ add_library(ehs_supervisor STATIC
   fallback_position_hold.cpp
   loop_watchdog.cpp
   measurement_monitor.cpp
+  command_source.cpp
   mode.cpp
   mode_machine.cpp
   pressure_limiter.cpp

@@ -8,14 +8,6 @@
 namespace ehs::supervisor {
 namespace {
 
-bool safe_source(CommandSource s) {
-  return s == CommandSource::kSafeNull || s == CommandSource::kPositionHold;
-}
-
-bool from_request(CommandSource s) {
-  return s == CommandSource::kRequest || s == CommandSource::kHeldRequest;
-}
-
 LoopWatchdogSettings watchdog_settings(const config::SupervisorConfig& c,
                                        const RigTimingSettings& t) {
   const auto& w = c.loop_watchdog();
@@ -83,7 +75,12 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   in.plant_lost = watchdog_.plant_lost();
   in.filter_lost = watchdog_.filter_lost();
   std::optional<Queued> in_flight;
-  if (!queued_.empty()) {
+  if (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].seq <= sample.stamp.seq) {
+    const RigScheduledSwitch& sw = scheduled_[next_scheduled_++];
+    in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law}, "scenario",
+                       !sw.keep_estimates};
+    in.command = in_flight->command;
+  } else if (!queued_.empty()) {
     in_flight = std::move(queued_.front());
     queued_.pop_front();
     in.command = in_flight->command;
@@ -99,7 +96,7 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   bool changed = out.mode != before;
   if (out.new_fault) {
     std::string line = time_text(out.new_fault->t) + ": " + with_verdict(*out.new_fault);
-    // A fault an operator's command latched names who sent it (issue 11).
+    // A fault an operator's command latched names who sent it.
     if (out.new_fault->cause == FaultCause::kEmergencyStop && in_flight &&
         !in_flight->client.empty()) {
       line += " (command from " + in_flight->client + ")";
@@ -129,7 +126,7 @@ void RigSupervisor::step_and_answer(const Sensor& sample, const std::optional<Re
                                     std::int64_t now_ns) {
   const SupervisorOutput& out = step(sample, request, now_ns);
   if (out.source == CommandSource::kHeldRequest && !answer_held) return;
-  if (from_request(out.source)) ++forwarded_;
+  if (is_from_request(out.source)) ++forwarded_;
   if (out.limited) ++limited_;
   send(RigValveCommand{answer, out.u_ma, out.requested_u_ma, out.source, out.limited}, now_ns);
 }
@@ -255,6 +252,11 @@ void RigSupervisor::on_command(const RigCommand& c, std::int64_t now_ns) {
              c.reset_estimates});
 }
 
+void RigSupervisor::schedule_switches(std::vector<RigScheduledSwitch> schedule) {
+  scheduled_ = std::move(schedule);
+  next_scheduled_ = 0;
+}
+
 void RigSupervisor::controller_lost(const std::string& verdict, std::int64_t now_ns) {
   controller_verdict_ = verdict;
   if (!steps_samples(phase_) || !pending()) return;
@@ -303,7 +305,7 @@ void RigSupervisor::stop(const std::string& reason, std::int64_t now_ns) {
 bool RigSupervisor::safe_state() const {
   const Mode m = sup_.mode();
   return phase_ == RigPhase::kStopped || m == Mode::kHold || is_latched(m) ||
-         (m == Mode::kRunning && safe_source(last_source_));
+         (m == Mode::kRunning && is_safe(last_source_));
 }
 
 std::string RigSupervisor::fault_reason() const {
@@ -311,7 +313,7 @@ std::string RigSupervisor::fault_reason() const {
   if (s.latched) return with_verdict(*s.latched);
   if (phase_ == RigPhase::kStopped) return stop_reason_;
   if (s.mode == Mode::kHold) return s.mode_reason;
-  if (s.mode == Mode::kRunning && safe_source(last_source_)) {
+  if (s.mode == Mode::kRunning && is_safe(last_source_)) {
     return "controller stale: " + std::to_string(consecutive_misses_) +
            " consecutive valve requests missing or rejected at " + time_text(last_t_) +
            "; safe state until a fresh request";

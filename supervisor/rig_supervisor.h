@@ -35,6 +35,7 @@
 #include <deque>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "idl/ehs_supervisor.pb.h"
 #include "plant_sim/sensor_sample.h"
@@ -97,6 +98,15 @@ struct RigCommand {
   std::string law;
   std::string client;
   bool reset_estimates = false;
+};
+
+// A scenario's scheduled law switch (controller/law_schedule.h): the step of
+// sample seq handles `switch law` as it would an operator's (client
+// "scenario"), ahead of queued commands; ehs-sim's supervisor does the same.
+struct RigScheduledSwitch {
+  std::uint64_t seq = 0;
+  std::string law;
+  bool keep_estimates = true;
 };
 
 // What goes to the valve: the answer to the sample `stamp`.
@@ -171,6 +181,8 @@ class RigSupervisor {
   void on_sensor(const SensorArrival& s, std::int64_t now_ns);
   void on_request(const RequestArrival& r, std::int64_t now_ns);
   void on_command(const RigCommand& c, std::int64_t now_ns);
+  // In increasing seq order; replaces any earlier schedule.
+  void schedule_switches(std::vector<RigScheduledSwitch> schedule);
   void on_liveliness(bool alive, std::int64_t now_ns);
   // The filter's output (ehs/filtered_state) arrived: only its seq matters here.
   void on_filtered(std::uint64_t seq, std::int64_t now_ns);
@@ -250,6 +262,8 @@ class RigSupervisor {
   CommandSource last_source_ = CommandSource::kIdle;
   std::uint32_t consecutive_misses_ = 0;
   std::deque<Queued> queued_;
+  std::vector<RigScheduledSwitch> scheduled_;
+  std::size_t next_scheduled_ = 0;
   std::string request_law_;
   std::uint32_t law_switches_ = 0;
   bool reset_estimates_ = false;

@@ -22,17 +22,6 @@ std::vector<std::string> laws_of(const config::SupervisorConfig& c) {
 
 }  // namespace
 
-std::string_view to_string(CommandSource source) {
-  switch (source) {
-    case CommandSource::kIdle: return "idle";
-    case CommandSource::kRequest: return "request";
-    case CommandSource::kHeldRequest: return "held request";
-    case CommandSource::kSafeNull: return "safe state: valve null";
-    case CommandSource::kPositionHold: return "safe state: position hold";
-  }
-  return "?";
-}
-
 Supervisor::Supervisor(const config::SupervisorConfig& config, double current_limit_ma)
     : config_(checked(config)),
       laws_(laws_of(config)),

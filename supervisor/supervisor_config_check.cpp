@@ -4,22 +4,15 @@
 #include <cstdint>
 #include <utility>
 #include <set>
-#include <sstream>
 
 #include "config/config_error.h"
 #include "config/config_loader.h"
-#include "controller/control_law_factory.h"
 #include "supervisor/mode_machine.h"
 
 namespace ehs::supervisor {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string num(double v) { return config::config_value_text(v); }
 
 }  // namespace
 
@@ -55,12 +48,7 @@ void check_supervisor_config(const config::SupervisorConfig& c, const std::strin
   std::set<std::string> seen;
   for (int i = 0; i < c.law_size(); ++i) {
     const std::string field = "law[" + std::to_string(i) + "]";
-    if (c.law(i).empty()) throw config::ConfigError(origin, 0, field, "empty law name");
-    if (control::find_law(c.law(i)) == nullptr) {
-      throw config::ConfigError(origin, 0, field,
-                                "unknown control law '" + c.law(i) +
-                                    "' (known: " + control::known_law_names() + ")");
-    }
+    // Unknown and empty names: config::validate (the (control_law) option).
     if (!seen.insert(c.law(i)).second) {
       throw config::ConfigError(origin, 0, field, "law '" + c.law(i) + "' is listed twice");
     }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "plant_sim/sensor_sample.h"
+#include "supervisor/command_source.h"
 #include "supervisor/fault_record.h"
 #include "supervisor/mode.h"
 #include "supervisor/mode_command.h"
@@ -35,16 +36,6 @@ struct SupervisorInput {
   std::string plant_lost;
   std::string filter_lost;
 };
-
-enum class CommandSource : std::uint8_t {
-  kIdle,          // INIT, STANDBY, ARMED: 0 mA
-  kRequest,       // the controller's request of this step, within the limits
-  kHeldRequest,   // the last valid request, held over a tolerated miss
-  kSafeNull,      // safe state 0 mA (HOLD, FAULT, ESTOP, RUNNING past the tolerated misses)
-  kPositionHold,  // safe state by the fallback position hold
-};
-
-std::string_view to_string(CommandSource source);
 
 struct SupervisorOutput {
   double t = 0.0;

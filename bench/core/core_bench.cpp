@@ -1,4 +1,4 @@
-// Core speed targets of issue 2 (docs/benchmarks.md):
+// Core speed targets (docs/benchmarks.md):
 //  - one NARC step under 2 us;
 //  - one 20 s NARC run at least 1000x faster than real time on one core
 //    (reported as the counter realtime_factor = simulated s / wall s).
@@ -8,6 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "config/config_loader.h"
+#include "config/current_limit.h"
 #include "controller/control_law_factory.h"
 #include "controller/reference_generator.h"
 #include "sim/closed_loop.h"
@@ -18,7 +19,8 @@ constexpr double kT = 1e-3;
 
 void law_step(benchmark::State& state, const char* law_name) {
   const ehs::config::Scenario s = ehs::config::load_scenario("condition2_sudden_load.pbtxt");
-  auto law = ehs::control::make_control_law(ehs::control::parse_law(law_name), s.controller(), kT);
+  auto law = ehs::control::make_control_law(ehs::control::parse_law(law_name), s.controller(),
+                                               ehs::config::law_current_limit_ma(s), kT);
   const ehs::control::ReferenceGenerator ref(s.reference());
   // A realistic operating point that moves, so no branch is predicted for free.
   ehs::control::FilteredState x;

@@ -26,6 +26,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/output_file.h"
 #include "common/number_text.h"
 #include "recording/run_recording.h"
 #include "recording/recording_error.h"
@@ -143,15 +144,6 @@ void print_info(const rec::Recording& r) {
               static_cast<unsigned long long>(r.file.chunks), r.file.attachments.size());
 }
 
-template <typename Writer>
-void write_file(const std::string& path, Writer&& writer) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  writer(out);
-  out.flush();
-  if (!out) throw std::runtime_error(path + ": write failed");
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -253,7 +245,7 @@ int main(int argc, char** argv) {
       if (out_file == "-") {
         rows = report::write_csv(r, topic, std::cout);
       } else {
-        write_file(out_file, [&](std::ostream& out) { rows = report::write_csv(r, topic, out); });
+        ehs::write_file(out_file, [&](std::ostream& out) { rows = report::write_csv(r, topic, out); });
       }
       std::cerr << "ehs-report: " << rows << " '" << topic << "' messages written\n";
     } else if (info->parsed()) {
@@ -264,7 +256,7 @@ int main(int argc, char** argv) {
       if (out_file == "-") {
         n = report::write_json_lines(r, std::cout);
       } else {
-        write_file(out_file, [&](std::ostream& out) { n = report::write_json_lines(r, out); });
+        ehs::write_file(out_file, [&](std::ostream& out) { n = report::write_json_lines(r, out); });
       }
       std::cerr << "ehs-report: " << n << " messages written\n";
     } else if (plot_cmd->parsed()) {

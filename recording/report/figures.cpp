@@ -1,3 +1,4 @@
+#include "common/output_file.h"
 #include "recording/report/figures.h"
 
 #include <unistd.h>
@@ -37,15 +38,6 @@ class ScratchDir {
  private:
   std::string path_;
 };
-
-template <typename Writer>
-void write_file(const std::string& path, Writer&& writer) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  writer(out);
-  out.flush();
-  if (!out) throw std::runtime_error(path + ": write failed");
-}
 
 std::filesystem::path own_executable_dir() {
   std::error_code ec;

@@ -34,7 +34,7 @@ RecordingMetrics tracking_metrics(const Recording& recording, const MetricsOptio
   const config::Scenario& scenario = recording.required_scenario();
   const control::ReferenceGenerator reference(scenario.reference());
   run::TrackingMetricsAccumulator acc(reference.fundamental_hz(), options.settle_time_s,
-                                      scenario.controller().current_limit_ma());
+                                      scenario.supervisor().current_limit_ma());
   RecordingMetrics out;
   out.true_position = true;
   out.applied_current = true;

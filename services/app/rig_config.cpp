@@ -18,12 +18,7 @@ namespace {
 
 namespace pb = google::protobuf;
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os.precision(10);
-  os << v;
-  return os.str();
-}
+std::string fmt(double v) { return config::config_value_text(v); }
 
 // Where a field path was written, from a second parse that records locations
 // (config::load_file has already accepted the text, so this parse succeeds).

@@ -135,12 +135,6 @@ void PlantTraceWriter::append(const PlantTraceRow& r) {
 
 void PlantTraceWriter::close() { out_->close(); }
 
-void write_plant_trace(const std::string& path, const std::vector<PlantTraceRow>& rows) {
-  PlantTraceWriter out(path);
-  for (const PlantTraceRow& r : rows) out.append(r);
-  out.close();
-}
-
 std::vector<PlantTraceRow> read_plant_trace(const std::string& path) {
   CsvIn in(path, kPlantHeader);
   std::vector<PlantTraceRow> rows;
@@ -204,12 +198,6 @@ void ControllerTraceWriter::append(const ControllerTraceRow& r) {
 }
 
 void ControllerTraceWriter::close() { out_->close(); }
-
-void write_controller_trace(const std::string& path, const std::vector<ControllerTraceRow>& rows) {
-  ControllerTraceWriter out(path);
-  for (const ControllerTraceRow& r : rows) out.append(r);
-  out.close();
-}
 
 std::vector<ControllerTraceRow> read_controller_trace(const std::string& path) {
   CsvIn in(path, kControllerHeader);

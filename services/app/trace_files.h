@@ -84,10 +84,7 @@ using QueuedPlantTrace = QueuedTraceFile<PlantTraceWriter, PlantTraceRow>;
 using QueuedControllerTrace = QueuedTraceFile<ControllerTraceWriter, ControllerTraceRow>;
 
 // Throw std::runtime_error naming the file on I/O or format errors.
-void write_plant_trace(const std::string& path, const std::vector<PlantTraceRow>& rows);
 std::vector<PlantTraceRow> read_plant_trace(const std::string& path);
-
-void write_controller_trace(const std::string& path, const std::vector<ControllerTraceRow>& rows);
 std::vector<ControllerTraceRow> read_controller_trace(const std::string& path);
 
 }  // namespace ehs::services

@@ -3,7 +3,7 @@
 // blocking, stopped with SIGTERM and, after a grace period, SIGKILL. Owns the
 // process: the destructor kills and reaps it if it is still running.
 //
-// A child never outlives its parent (issue 11): before exec it asks the
+// A child never outlives its parent: before exec it asks the
 // kernel for SIGTERM when the thread that started it dies
 // (PR_SET_PDEATHSIG), and exits at once if the parent already died between
 // fork and that request (its parent pid is no longer the launcher's). The

@@ -1,5 +1,5 @@
 #pragma once
-// The guardian of one ehs-rig process (issue 11): whatever ends ehs-rig
+// The guardian of one ehs-rig process: whatever ends ehs-rig
 // (SIGKILL, SIGPIPE, an exception), its children and its temporary run
 // folders do not outlive it.
 //

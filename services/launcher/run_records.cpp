@@ -46,7 +46,7 @@ run::TrackingMetrics run_metrics(const config::Scenario& scenario,
                                  const std::vector<run::LoopSample>& samples) {
   const control::ReferenceGenerator reference(scenario.reference());
   run::TrackingMetricsAccumulator metrics(reference.fundamental_hz(), run::kDefaultSettleTimeS,
-                                          scenario.controller().current_limit_ma());
+                                          scenario.supervisor().current_limit_ma());
   for (const run::LoopSample& s : samples) metrics.add(s.t, s.reference.xd, s.truth.x1, s.u_applied_ma);
   return metrics.result();
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Fast DDS's shared-memory files in /dev/shm left by processes that died
-// without closing them (kill -9, a crash), removed before a rig starts
-// (issue 11). A file that any live process may still use is never touched.
+// without closing them (kill -9, a crash), removed before a rig starts.
+// A file that any live process may still use is never touched.
 //
 //   fastrtps_<16 chars>, fastrtps_port<N> (shared-memory transport): each
 //     has a lock file (<name>_el) its owner holds with flock() while alive;

@@ -15,21 +15,19 @@
 // figures, as `ehs-sim table1 --record-dir` does.
 
 #include <signal.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <optional>
-#include <filesystem>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
+#include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "common/output_file.h"
 #include "config/config_loader.h"
 #include "controller/control_law_factory.h"
 #include "services/app/cli_checks.h"
@@ -41,7 +39,9 @@
 #include "services/launcher/run_guardian.h"
 #include "services/launcher/stale_shm.h"
 #include "services/launcher/secure_rig.h"
+#include "services/launcher/work_dir.h"
 #include "recording/report/table1_figures.h"
+#include "run/tracking_metrics.h"
 #include "services/timing/topic_monitor.h"
 #include "services/topics/conversions.h"
 #include "sim/table1.h"
@@ -56,34 +56,6 @@ constexpr unsigned kMaxDomainId = 232;
 // How long the run guardian lets the services stop cleanly (SIGTERM) after
 // ehs-rig died before it kills them: the launcher's own stop grace.
 constexpr std::chrono::milliseconds kGuardianGrace{5000};
-
-std::string make_work_dir(const std::string& keep) {
-  if (!keep.empty()) return keep;
-  const char* tmp = std::getenv("TMPDIR");
-  std::string pattern = std::string(tmp ? tmp : "/tmp") + "/ehs-rig-XXXXXX";
-  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create " + pattern);
-  return pattern;
-}
-
-void remove_work_dir(const std::string& dir) {
-  for (const char* f : {"scenario.pbtxt", "rig.pbtxt", "plant.csv", "controller.csv",
-                        "ehs-recorder.log", "ehs-plant.log", "ehs-filter.log", "ehs-controller.log",
-                        "ehs-supervisor.log", "fast-discovery-server.log"}) {
-    std::remove((dir + "/" + f).c_str());
-  }
-  rmdir(dir.c_str());
-}
-
-void print_metrics(const std::string& scenario, const std::string& law,
-                   const ehs::run::TrackingMetrics& m) {
-  std::printf("%s %s: M = %.4f mm, mu = %.5f mm, phi = %.4f deg, M after settle = %.4f mm, "
-              "max|u| = %.3f mA, saturated = %.2f %%\n",
-              scenario.c_str(), law.c_str(), m.max_error_mm, m.mean_error_mm, m.phase_lag_deg,
-              m.max_error_after_settle_mm, m.max_abs_u_ma, m.saturated_percent);
-  // Exact values, for comparisons with ehs-sim.
-  std::printf("exact: M=%.17g mu=%.17g phi=%.17g\n", m.max_error_mm, m.mean_error_mm,
-              m.phase_lag_deg);
-}
 
 }  // namespace
 
@@ -170,7 +142,7 @@ int main(int argc, char** argv) {
       rig.mutable_security()->set_protection(p);
     }
     if (rig.security().enabled()) {
-      throwaway.path = make_work_dir("");
+      throwaway.path = svc::make_work_dir("");
       svc::prepare_secure_rig(rig, svc::own_directory(), throwaway.path + "/keystore");
     }
   } catch (const ehs::config::ConfigError& e) {
@@ -199,12 +171,12 @@ int main(int argc, char** argv) {
               << " stale Fast DDS shared-memory files of dead processes\n";
   }
   auto temporary_dir = [&guardian](const std::string& keep_dir) {
-    const std::string dir = make_work_dir(keep_dir);
+    const std::string dir = svc::make_work_dir(keep_dir);
     if (keep_dir.empty()) guardian->watch_dir(dir);
     return dir;
   };
   auto drop_dir = [&guardian](const std::string& dir) {
-    remove_work_dir(dir);
+    svc::remove_work_dir(dir);
     guardian->release_dir(dir);
   };
 
@@ -237,13 +209,13 @@ int main(int argc, char** argv) {
         return svc::kExitFailure;
       }
       if (!out_file.empty()) {
-        std::ofstream out(out_file);
-        ehs::sim::TraceWriter writer(out);
-        for (const auto& s : r.samples) writer.write(s);
-        out.flush();
-        if (!out) throw std::runtime_error(out_file + ": write failed");
+        ehs::write_file(out_file, [&r](std::ostream& out) {
+          ehs::sim::TraceWriter writer(out);
+          for (const auto& s : r.samples) writer.write(s);
+        });
       }
-      print_metrics(req.scenario.name(), law, r.metrics);
+      std::printf("%s\n%s\n", ehs::run::metrics_line(req.scenario.name(), law, r.metrics).c_str(),
+                  ehs::run::exact_metrics_line(r.metrics).c_str());
       std::printf("%s clock, %zu samples in %.2f s wall time (%.0f samples/s)\n",
                   rig.clock() == ehs::config::RigConfig::LOCKSTEP ? "lockstep" : "real-time",
                   r.samples.size(), r.wall_time_s,

@@ -1,6 +1,7 @@
 #include "services/nodes/controller_node.h"
 
 
+#include "config/current_limit.h"
 #include "services/nodes/relay_admission.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
@@ -11,7 +12,9 @@ ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSetti
                                control::LawId law, Publisher<msg::ValveRequest>& out)
     : settings_(settings),
       out_(out),
-      law_(scenario.controller(), settings.sample_time_s, law),
+      law_(scenario.controller(), config::law_current_limit_ma(scenario), settings.sample_time_s,
+           law),
+      schedule_(control::law_schedule(scenario)),
       reference_(scenario.reference()),
       monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns) {}
 
@@ -21,7 +24,12 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.
   const control::ReferenceSample r = reference_.at(f.t);
-  if (pending_law_) {
+  if (next_scheduled_ < schedule_.size() && schedule_[next_scheduled_].k <= f.seq) {
+    const control::ScheduledSwitch& sw = schedule_[next_scheduled_++];
+    law_.switch_to(sw.law, f, r, last_u_ma_, sw.keep_estimates);
+    ++seen_switches_;
+    pending_law_.reset();
+  } else if (pending_law_) {
     // At this sample boundary, from this sample's state: bumpless.
     law_.switch_to(*pending_law_, f, r, last_u_ma_, pending_keep_state_);
     pending_law_.reset();
@@ -51,11 +59,14 @@ void ControllerNode::on_filtered_deadline(std::uint64_t total, std::int64_t /*no
 void ControllerNode::on_status(const msg::SupervisorStatus& m, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
   const std::optional<control::LawId> law = law_from_msg(m.active_law());
-  if (!seen_switches_) {
+  const bool first = !seen_status_;
+  seen_status_ = true;
+  if (first && next_scheduled_ == 0) {
     seen_switches_ = m.law_switches();
     if (m.mode() == msg::MODE_INIT || law == law_.active()) return;
   } else {
-    if (m.law_switches() <= *seen_switches_) return;
+    // A count not above ours is old news, or our own scheduled switch.
+    if (m.law_switches() <= seen_switches_) return;
     seen_switches_ = m.law_switches();
   }
   if (!law) return;

@@ -14,6 +14,10 @@
 // incoming law takes over from that sample's state, reference and the last
 // requested current). The first status seen only sets the count, unless it
 // names a law other than ours outside INIT (a controller that joins late).
+// A scenario's scheduled switch (controller/law_schedule.h) is made here at
+// its sample k, as ehs-sim makes it, because the supervisor's status of it
+// comes after request k; it counts as one switch seen, so that status does
+// not switch a second time.
 
 #include <cstdint>
 #include <functional>
@@ -27,6 +31,7 @@
 #include "controller/control_law.h"
 #include "controller/control_law_switcher.h"
 #include "controller/filtered_state.h"
+#include "controller/law_schedule.h"
 #include "controller/reference_generator.h"
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_topics.h"
@@ -71,7 +76,10 @@ class ControllerNode {
   const LoopSettings settings_;
   Publisher<msg::ValveRequest>& out_;
   control::ControlLawSwitcher law_;
-  std::optional<std::uint32_t> seen_switches_;
+  const std::vector<control::ScheduledSwitch> schedule_;
+  std::size_t next_scheduled_ = 0;
+  bool seen_status_ = false;
+  std::uint32_t seen_switches_ = 0;  // switches made: followed, or scheduled here
   std::optional<control::LawId> pending_law_;
   bool pending_keep_state_ = true;
   double last_u_ma_ = 0.0;

@@ -1,5 +1,6 @@
 #include "services/nodes/supervisor_node.h"
 
+#include "controller/law_schedule.h"
 #include "services/topics/command_source.h"
 #include "services/topics/conversions.h"
 #include "services/topics/topic_names.h"
@@ -42,13 +43,19 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
     : commands_(commands),
       status_(status),
       acks_(acks),
-      rig_(scenario.supervisor(), scenario.controller().current_limit_ma(),
+      rig_(scenario.supervisor(), scenario.supervisor().current_limit_ma(),
            supervisor::RigTimingSettings{settings.lockstep, settings.stall_ns,
                                          auto_run_join_window_s, settings.period_ns,
                                          settings.steps},
            start, default_law(scenario), *this),
       requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns),
-      sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {}
+      sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {
+  std::vector<supervisor::RigScheduledSwitch> schedule;
+  for (const control::ScheduledSwitch& sw : control::law_schedule(scenario)) {
+    schedule.push_back({sw.k, std::string(control::law_name(sw.law)), sw.keep_estimates});
+  }
+  rig_.schedule_switches(std::move(schedule));
+}
 
 void SupervisorNode::command(const supervisor::RigValveCommand& c, std::int64_t now_ns) {
   msg::ValveCommand m =

@@ -4,7 +4,10 @@
 // discovery, participant lease) on top of the XML profile file, and typed
 // publishers and subscriptions whose QoS is the profile of their TopicKind
 // with the rig config's deadline and liveliness applied to loop topics.
-// Entities are owned here and by the returned handles, never raw.
+// Ownership: Fast DDS creates its entities and hands out raw pointers to
+// them; this class and the returned handles (Writer, Reader) are their only
+// owners and delete them through their factories in their destructors, so no
+// pointer outlives its owner and no caller ever sees one.
 
 #include <atomic>
 #include <cstdint>
@@ -123,6 +126,7 @@ class DdsParticipant::Writer final : public Publisher<T>,
     writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 200'000'000));
     pub_->delete_datawriter(writer_);
   }
+  // Fast DDS 2.9's write() takes a void*, but only reads the sample.
   void publish(const T& sample) override { writer_->write(const_cast<T*>(&sample)); }
   int matched_readers() const override { return matched_.load(); }
   bool wait_acknowledged(double timeout_s) override {

@@ -1,5 +1,5 @@
 #pragma once
-// Incompatible QoS seen by one participant's readers and writers (issue 11):
+// Incompatible QoS seen by one participant's readers and writers:
 // Fast DDS never matches a reader that requests more than a writer offers (a
 // RELIABLE loop reader against a BEST_EFFORT writer) and says so only in a
 // listener callback. Each such event is logged by topic and policy name, and

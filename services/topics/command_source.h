@@ -1,21 +1,18 @@
 #pragma once
-// The one mapping between the supervisor's command sources
-// (supervisor/supervisor_io.h CommandSource) and the wire's
-// (idl/ehs_topics.idl CommandSource, carried as an integer in
-// ValveCommand.source): the same five, by value (checked in command_source.cpp).
+// The supervisor's command sources (supervisor/command_source.h, the
+// registry) on the wire (idl/ehs_topics.idl CommandSource, carried as an
+// integer in ValveCommand.source): the same values (checked in
+// command_source.cpp), read from a received integer.
 
 #include <cstdint>
-#include <optional>
 #include <string>
 
 #include "idl/ehs_topics.h"
-#include "supervisor/supervisor_io.h"
+#include "supervisor/command_source.h"
 
 namespace ehs::services {
 
 msg::CommandSource to_msg(supervisor::CommandSource source);
-// Empty for a value no source has (a newer or corrupt writer).
-std::optional<supervisor::CommandSource> command_source(std::uint32_t wire);
 
 // The valve is held at a safe state: null or the fallback position hold.
 bool is_safe_source(std::uint32_t wire);

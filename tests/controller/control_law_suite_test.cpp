@@ -12,12 +12,13 @@ namespace ehs::control {
 namespace {
 
 constexpr double kT = 1e-3;
+constexpr double kLimitMa = 10.0;  // the supervisor's default hard limit
 
 class EveryLaw : public ::testing::TestWithParam<ControlLawEntry> {
  protected:
   std::unique_ptr<ControlLaw> make() {
     config::ControllerConfig cfg;
-    return make_control_law(GetParam().id, cfg, kT);
+    return make_control_law(GetParam().id, cfg, kLimitMa, kT);
   }
   static FilteredState state(int k) {
     FilteredState f;
@@ -53,7 +54,7 @@ TEST_P(EveryLaw, OutputIsFiniteAndWithinTheLimit) {
   for (int k = 0; k < 2000; ++k) {
     const auto out = law->update(state(k), ref.at(k * kT), kT);
     ASSERT_TRUE(std::isfinite(out.u_ma));
-    ASSERT_LE(std::abs(out.u_ma), config::ControllerConfig().current_limit_ma());
+    ASSERT_LE(std::abs(out.u_ma), kLimitMa);
   }
 }
 

@@ -4,7 +4,7 @@ if(NOT TARGET ehsctl)
 endif()
 ehs_add_test(dashboard_view_test
   SOURCES dashboard_view_test.cpp
-  LIBS ehs_dashboard_view
+  LIBS ehs_dashboard_view ehs_controller
   LABELS unit)
 
 ehs_add_test(ehsctl_integration_test

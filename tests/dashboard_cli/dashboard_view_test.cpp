@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "controller/model_coefficients.h"
 #include "dashboard_cli/dashboard_view.h"
 
 namespace ehs::dashboard {
@@ -93,6 +94,61 @@ TEST(DashboardView, WatchNamesTheCommandSource) {
   c.source(9);
   bad.command = c;
   EXPECT_NE(watch_text(bad, ErrorTrend(4), false).find("[unknown source 9]"), std::string::npos);
+}
+
+// Before, xd came from the newest request and x1 from the newest sensor
+// sample (one sample of motion apart), and the "error" was neither's
+// difference. Now the tracking line is one sample's, and says which.
+TEST(DashboardView, WatchTrackingLineIsOneSamplesAndNamesIt) {
+  Snapshot snap;
+  msg::ValveRequest r;
+  r.stamp().seq(7);
+  r.law(msg::LAW_NARC);
+  r.xd(0.032544);
+  r.z1(-0.000024);  // x1 = xd + z1 = 32.520 mm
+  snap.request = r;
+  msg::SensorSample newer;
+  newer.stamp().seq(8);
+  newer.x1(0.032551);
+  snap.sensor = newer;
+  msg::ValveCommand c;
+  c.stamp().seq(8);
+  snap.command = c;
+  const std::string t = watch_text(snap, ErrorTrend(4), false);
+  EXPECT_NE(t.find("sample 7 (controller): xd  +32.5440 mm   x1  +32.5200 mm   error xd-x1  "
+                   "+0.0240 mm"),
+            std::string::npos)
+      << t;
+  EXPECT_NE(t.find("sample 8 (plant):      x1  +32.5510 mm"), std::string::npos) << t;
+  EXPECT_NE(t.find("sample 8 (valve):"), std::string::npos) << t;
+  const std::string j = watch_json(snap);
+  EXPECT_NE(j.find("\"request_seq\":7"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"sensor_seq\":8"), std::string::npos) << j;
+}
+
+// Estimates as ratios to the nominal model with the projection bounds, not
+// raw numbers like 1.3e-12.
+TEST(DashboardView, WatchShowsEstimatesAsRatiosToNominalWithBounds) {
+  config::ControllerConfig controller;
+  controller.mutable_narc()->set_parameter_bound_fraction(0.25);
+  const auto nominal = control::ModelCoefficients::from(controller.nominal_model());
+  msg::ValveRequest r;
+  r.law(msg::LAW_NARC);
+  std::size_t i = 0;
+  for (const auto* v : {&nominal.ag, &nominal.ah1, &nominal.ah2}) {
+    for (const double a : *v) r.theta()[i++] = 1.1 * a;
+  }
+  Snapshot snap;
+  snap.request = r;
+  const std::string t = watch_text(snap, ErrorTrend(4), false, controller);
+  EXPECT_NE(t.find("estimates / nominal, bounds 0.75 .. 1.25"), std::string::npos) << t;
+  EXPECT_NE(t.find("a3 1.1000"), std::string::npos) << t;
+  EXPECT_NE(t.find("a1 1.1000"), std::string::npos) << t;
+  EXPECT_EQ(t.find("e-"), std::string::npos) << "raw tiny numbers: " << t;
+  r.law(msg::LAW_PID);
+  snap.request = r;
+  EXPECT_NE(watch_text(snap, ErrorTrend(4), false).find("estimates: none (pid)"),
+            std::string::npos);
 }
 
 }  // namespace

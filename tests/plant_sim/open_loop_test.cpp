@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,11 @@ namespace ehs::plant {
 namespace {
 
 constexpr double kLimit = 10.0;  // mA, the scenario default
+constexpr double kT = 1e-3;      // s, the scenario default
 
 ValveSequence parse(const std::string& text) {
   std::istringstream in(text);
-  return parse_valve_csv(in, "u.csv", kLimit);
+  return parse_valve_csv(in, "u.csv", kLimit, kT);
 }
 
 // The message of the InputError that parsing `text` throws.
@@ -100,15 +102,62 @@ TEST(OpenLoopCsv, CurrentBeyondTheLimitIsAnError) {
 }
 
 TEST(OpenLoopCsv, WrongColumnCountNegativeTimeAndEmptyFileAreErrors) {
-  EXPECT_TRUE(contains(error_of("0,1\n0.1,1,2\n", 2), "two columns"));
-  EXPECT_TRUE(contains(error_of("0.1\n", 1), "two columns"));
+  EXPECT_TRUE(contains(error_of("0,1\n0.1,1,2\n", 2), "expected 2 columns 't,u'"));
+  EXPECT_TRUE(contains(error_of("0.1\n", 1), "expected 2 columns"));
+  EXPECT_TRUE(contains(error_of("u,t,note\n1,0,a\n2,0.1\n", 3), "expected 3 columns 'u,t,note'"));
   EXPECT_TRUE(contains(error_of("-0.1,1\n", 1), "negative"));
   EXPECT_TRUE(contains(error_of("t,u\n# nothing\n", 0), "no data rows"));
 }
 
+// Columns are found by name: before, a file headed u,t was read as t,u and
+// exited 0, and time,current was accepted.
+TEST(OpenLoopCsv, ColumnsAreReadByNameInAnyOrderExtraColumnsIgnored) {
+  const ValveSequence s = parse("u,t\n1.5,0\n-2,0.002\n");
+  ASSERT_EQ(s.t_s.size(), 2u);
+  EXPECT_EQ(s.t_s[1], 0.002);
+  EXPECT_EQ(s.u_ma[0], 1.5);
+  EXPECT_EQ(s.u_ma[1], -2.0);
+  const ValveSequence e = parse("note, u ,x1,t\nstart,3,9,0\nend,4,9,0.010\n");
+  ASSERT_EQ(e.t_s.size(), 2u);
+  EXPECT_EQ(e.u_ma[1], 4.0);
+  EXPECT_EQ(e.t_s[1], 0.010);
+}
+
+TEST(OpenLoopCsv, HeaderWithoutTOrUIsRefusedNamingTheLine) {
+  std::string m = error_of("# step\ntime,current\n0,1\n", 2);
+  EXPECT_TRUE(contains(m, "u.csv:2")) << m;
+  EXPECT_TRUE(contains(m, "no column 't'")) << m;
+  m = error_of("t,current\n0,1\n", 1);
+  EXPECT_TRUE(contains(m, "no column 'u'")) << m;
+  EXPECT_TRUE(contains(error_of("t,u,t\n0,1,0\n", 1), "appears twice"));
+}
+
+// The plant applies u only at k*T: a row between samples is refused, never
+// moved to the next sample in silence.
+TEST(OpenLoopCsv, TimeOffTheSampleGridIsRefused) {
+  const std::string m = error_of("t,u\n0,1\n0.0015,2\n", 3);
+  EXPECT_TRUE(contains(m, "'0.0015' is not on the sample grid")) << m;
+  EXPECT_TRUE(contains(m, "T = 0.001 s")) << m;
+  parse("t,u\n0,1\n0.0150000000001,2\n");  // decimal rounding of 15 ms is on the grid
+}
+
+TEST(OpenLoopCsv, FirstRowAfterTimeZeroIsStatedInAWarning) {
+  const ValveSequence late = parse("t,u\n0.5,2\n");
+  ASSERT_EQ(late.warnings.size(), 1u);
+  EXPECT_TRUE(contains(late.warnings[0], "u.csv:2")) << late.warnings[0];
+  EXPECT_TRUE(contains(late.warnings[0], "t = 0.5 s: u = 0 mA")) << late.warnings[0];
+  EXPECT_TRUE(parse("t,u\n0,2\n").warnings.empty());
+}
+
+TEST(OpenLoopCsv, ControlBytesInTheFileAreEscapedInMessages) {
+  const std::string m = error_of("t,u\n0,\x1b[31m\n", 2);
+  EXPECT_TRUE(contains(m, "'\\x1b[31m'")) << m;
+  EXPECT_FALSE(contains(m, "\x1b")) << m;
+}
+
 TEST(OpenLoopCsv, UnreadableFileIsAnError) {
   try {
-    read_valve_csv("/nonexistent/u.csv", kLimit);
+    read_valve_csv("/nonexistent/u.csv", kLimit, kT);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_TRUE(contains(e.what(), "/nonexistent/u.csv")) << e.what();
@@ -118,7 +167,7 @@ TEST(OpenLoopCsv, UnreadableFileIsAnError) {
 TEST(OpenLoopRun, WritesTheDocumentedColumnsWithAZeroOrderHoldOfU) {
   config::Scenario scenario;  // T = 1 ms
   ValveSequence u;
-  u.t_s = {0.0025, 0.010, 0.0200};  // the first row is between samples
+  u.t_s = {0.003, 0.010, 0.0200};  // the first row after t = 0
   u.u_ma = {2.0, -1.0, 0.5};
   std::ostringstream out;
   run_open_loop(scenario, u, out);
@@ -143,6 +192,14 @@ TEST(OpenLoopRun, WritesTheDocumentedColumnsWithAZeroOrderHoldOfU) {
   EXPECT_LT(rows[10][6], 2.0 * 1.1);
 }
 
+TEST(OpenLoopRun, TimeOffTheSampleGridIsRefused) {
+  ValveSequence u;
+  u.t_s = {0.0, 0.0025};
+  u.u_ma = {1.0, 2.0};
+  std::ostringstream out;
+  EXPECT_THROW(run_open_loop(config::Scenario{}, u, out), std::invalid_argument);
+}
+
 TEST(OpenLoopRun, SameInputGivesByteIdenticalTracesFromAFile) {
   const std::string path = ::testing::TempDir() + "/plant_open_loop_u_" + std::to_string(::getpid()) + ".csv";
   {
@@ -153,24 +210,11 @@ TEST(OpenLoopRun, SameInputGivesByteIdenticalTracesFromAFile) {
   scenario.mutable_load()->add_sine()->set_amplitude_n(100.0);
   std::ostringstream a;
   std::ostringstream b;
-  run_open_loop(scenario, path, a);
-  run_open_loop(scenario, path, b);
+  run_open_loop(scenario, read_valve_csv(path, kLimit, kT), a);
+  run_open_loop(scenario, read_valve_csv(path, kLimit, kT), b);
   EXPECT_EQ(a.str(), b.str());
   std::string header;
   EXPECT_EQ(parse_trace(a.str(), &header).size(), 201u);
-  std::remove(path.c_str());
-}
-
-TEST(OpenLoopRun, ScenarioCurrentLimitIsEnforcedOnTheFile) {
-  const std::string path = ::testing::TempDir() + "/plant_open_loop_limit_" + std::to_string(::getpid()) + ".csv";
-  {
-    std::ofstream f(path);
-    f << "0,0\n0.01,6\n";
-  }
-  config::Scenario scenario;
-  scenario.mutable_controller()->set_current_limit_ma(5.0);
-  std::ostringstream out;
-  EXPECT_THROW(run_open_loop(scenario, path, out), InputError);
   std::remove(path.c_str());
 }
 

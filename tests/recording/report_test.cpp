@@ -181,7 +181,7 @@ TEST(RecordingMetrics, ARigRecordingUsesTheMeasuredPositionAndSaysSo) {
   EXPECT_EQ(rm.skipped_duplicates, 1U);
   EXPECT_EQ(rm.skipped_no_position, 1U);  // seq 2 has no sensor sample
   run::TrackingMetricsAccumulator expected(0.1, report::MetricsOptions{}.settle_time_s,
-                                           config::ControllerConfig{}.current_limit_ma());
+                                           config::SupervisorConfig{}.current_limit_ma());
   expected.add(0.0, 0.003, 0.001, 1.0);
   expected.add(0.001, 0.001, 0.002, -2.0);
   EXPECT_EQ(rm.metrics.samples, 2U);

@@ -167,3 +167,8 @@ if(TARGET ehsctl)
     EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
   add_dependencies(services_loop_watchdog_test ehs-rig ehs-sim ehsctl)
 endif()
+
+# No file in services/ over 300 lines.
+add_test(NAME services_file_length
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length_test.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(services_file_length PROPERTIES LABELS unit)

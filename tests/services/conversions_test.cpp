@@ -105,7 +105,8 @@ TEST(CommandSource, EverySupervisorSourceHasItsOwnWireValue) {
   for (CommandSource s : all) {
     const auto wire = static_cast<std::uint32_t>(to_msg(s));
     EXPECT_TRUE(seen.insert(wire).second) << "two sources share " << wire;
-    EXPECT_EQ(command_source(wire), s);
+    ASSERT_NE(supervisor::find_command_source(wire), nullptr);
+    EXPECT_EQ(supervisor::find_command_source(wire)->source, s);
     EXPECT_EQ(command_source_name(wire), supervisor::to_string(s));
     EXPECT_EQ(is_safe_source(wire),
               s == CommandSource::kSafeNull || s == CommandSource::kPositionHold);
@@ -113,7 +114,7 @@ TEST(CommandSource, EverySupervisorSourceHasItsOwnWireValue) {
               s == CommandSource::kRequest || s == CommandSource::kHeldRequest);
   }
   EXPECT_EQ(to_msg(CommandSource::kPositionHold), msg::COMMAND_POSITION_HOLD);
-  EXPECT_FALSE(command_source(5));
+  EXPECT_EQ(supervisor::find_command_source(5), nullptr);
   EXPECT_EQ(command_source_name(5), "unknown source 5");
 }
 

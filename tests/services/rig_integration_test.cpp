@@ -65,6 +65,40 @@ TEST(RigIntegration, LockstepNarcEqualsEhsSimBitForBitCondition3WithNoise) {
   expect_rig_equals_sim("condition3_variation_load.pbtxt", 152, true);
 }
 
+// A scenario's law_switch list runs in the rig too (before, the rig ignored
+// it), through the supervisor, at the same sample as in ehs-sim: the lockstep
+// trace equals ehs-sim's bit for bit, and differs from the run without them.
+TEST(RigIntegration, LockstepScheduledLawSwitchesEqualEhsSimBitForBit) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string plain = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 3.0);
+  std::string text = ts::read_text(plain);
+  ts::write_text(dir + "/plain.pbtxt", text);
+  text += "law_switch { time_s: 0.8 law: \"pid\" }\n"
+          "law_switch { time_s: 1.6 law: \"narc\" keep_estimates: false }\n"
+          "law_switch { time_s: 2.2 law: \"drc\" }\n";
+  const std::string switching = dir + "/switching.pbtxt";
+  ts::write_text(switching, text);
+  const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", switching, "--controller",
+                                  "narc", "--out", dir + "/sim.csv"},
+                                 dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  const ts::Output unswitched = ts::run({ts::sim_bin(), "run", "--scenario", dir + "/plain.pbtxt",
+                                         "--controller", "narc", "--out", dir + "/plain.csv"},
+                                        dir + "/plain.log");
+  ASSERT_EQ(unswitched.exit_code, 0) << unswitched.text;
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", switching, "--controller", "narc",
+                                  "--domain", "153", "--out", dir + "/rig.csv"},
+                                 dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const std::string a = ts::read_text(dir + "/sim.csv");
+  const std::string b = ts::read_text(dir + "/rig.csv");
+  EXPECT_EQ(std::count(b.begin(), b.end(), '\n'), 3001);
+  EXPECT_TRUE(a == b) << "the rig's trace with scheduled switches differs from ehs-sim's (" << dir
+                      << ")";
+  EXPECT_FALSE(a == ts::read_text(dir + "/plain.csv")) << "the switches changed nothing";
+}
+
 // Started by hand: supervisor, filter and plant first, the controller 1.5 s
 // later. The plant re-sends sample 0 until the chain answers; the run equals
 // a normal one exactly.

@@ -367,7 +367,7 @@ TEST(RigLoop, NonFiniteRequestIsRejectedCountedAndTreatedAsMissing) {
   ASSERT_EQ(commands.size(), 3u);
   EXPECT_EQ(commands[0].u_ma(), 0.0);  // nothing valid to hold yet
   EXPECT_EQ(commands[1].u_ma(), 0.0);
-  EXPECT_EQ(commands[2].u_ma(), s.controller().current_limit_ma());
+  EXPECT_EQ(commands[2].u_ma(), s.supervisor().current_limit_ma());
   EXPECT_TRUE(commands[2].limited());
   EXPECT_EQ(sup.request_stats(0, false).rejected(), 1u);
 }

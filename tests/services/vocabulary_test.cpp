@@ -13,6 +13,7 @@
 
 #include "controller/control_law_factory.h"
 #include "idl/ehs_topics.h"
+#include "supervisor/command_source.h"
 #include "supervisor/mode.h"
 
 namespace ehs {
@@ -91,6 +92,23 @@ TEST(Vocabulary, CommandsAreTheModeCommandKindEnum) {
   EXPECT_FALSE(supervisor::parse_command_kind("launch").has_value());
   static_assert(static_cast<int>(msg::MODE_CMD_SWITCH_LAW) ==
                 static_cast<int>(supervisor::CommandKind::kSwitchLaw));
+}
+
+// The command sources: one row per CommandSource enumerator, in order, named
+// after it (COMMAND_FROM_REQUEST is the row "from_request").
+TEST(Vocabulary, CommandSourcesAreTheCommandSourceEnum) {
+  const auto idl = enumerators("CommandSource");
+  const auto& rows = supervisor::command_sources();
+  ASSERT_EQ(idl.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(rows[i].source), i) << rows[i].name;
+    EXPECT_EQ(idl[i], "COMMAND_" + upper(rows[i].name)) << rows[i].name;
+    EXPECT_EQ(supervisor::find_command_source(static_cast<std::uint32_t>(i)), &rows[i]);
+    EXPECT_FALSE(rows[i].text.empty());
+  }
+  EXPECT_EQ(supervisor::find_command_source(static_cast<std::uint32_t>(rows.size())), nullptr);
+  static_assert(static_cast<int>(msg::COMMAND_POSITION_HOLD) ==
+                static_cast<int>(supervisor::CommandSource::kPositionHold));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -183,6 +184,21 @@ TEST(LawSwitching, CurrentIsContinuousAndTrackingBoundedAcrossSwitches) {
   typical_du /= static_cast<double>(n);
   EXPECT_LT(max_jump, 0.2) << "mA jump at a switch";
   EXPECT_LT(worst_error_after_return, 0.3e-3) << "NARC after PID and DRC";
+}
+
+// Before, ehs-sim switched the law but never told its supervisor, whose
+// active law stayed the initial one.
+TEST(LawSwitching, TheSupervisorIsToldOfEveryScheduledSwitch) {
+  config::Scenario s = config::load_scenario("condition1_nominal.pbtxt");
+  s.set_duration_s(0.5);
+  for (const auto& [t, law] : {std::pair<double, const char*>{0.1, "pid"}, {0.3, "drc"}}) {
+    auto* sw = s.add_law_switch();
+    sw->set_time_s(t);
+    sw->set_law(law);
+  }
+  EXPECT_EQ(run_closed_loop(s, "narc").active_law, "drc");
+  s.clear_law_switch();
+  EXPECT_EQ(run_closed_loop(s, "narc").active_law, "narc");
 }
 
 TEST(LawSwitching, UnknownLawInTheScheduleIsRefusedUpFront) {

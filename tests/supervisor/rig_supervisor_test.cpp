@@ -264,6 +264,35 @@ TEST(RigSupervisor, JoiningARunningLoopGoesToStandbyAndIsOperated) {
   EXPECT_EQ(s.last().source, CommandSource::kRequest);
 }
 
+// A scenario's law_switch list goes through the supervisor as an operator's
+// switch would: handled in the step of its sample (waiting for that sample's
+// request in lockstep), acknowledged to "scenario", counted, the active law
+// updated; as ehs-sim's supervisor does (sim/closed_loop.cpp).
+TEST(RigSupervisor, ScheduledSwitchesAreHandledInTheStepOfTheirSample) {
+  RigScript s;
+  s.rig.schedule_switches({{3, "pid", true}, {5, "drc", false}});
+  for (std::uint64_t k = 0; k < 3; ++k) s.answered(k, 1.0);
+  EXPECT_EQ(s.rig.status().active_law, "narc");
+  s.sensor(3);
+  EXPECT_EQ(s.rig.status().active_law, "narc");  // not before sample 3 is stepped
+  EXPECT_TRUE(s.out.acks.empty());
+  s.request(3, 1.0, false, "pid");
+  EXPECT_EQ(s.rig.status().active_law, "pid");
+  EXPECT_EQ(s.rig.status().law_switches, 1u);
+  EXPECT_FALSE(s.rig.status().reset_estimates);
+  ASSERT_EQ(s.out.acks.size(), 1u);
+  EXPECT_TRUE(s.out.acks[0].accepted) << s.out.acks[0].reason;
+  EXPECT_EQ(s.out.acks[0].client, "scenario");
+  s.answered(4, 1.0);
+  EXPECT_EQ(s.rig.status().law_switches, 1u);
+  s.answered(5, 1.0);
+  EXPECT_EQ(s.rig.status().active_law, "drc");
+  EXPECT_EQ(s.rig.status().law_switches, 2u);
+  EXPECT_TRUE(s.rig.status().reset_estimates);  // keep_estimates: false
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);  // the valve is untouched by a switch
+  EXPECT_EQ(s.last().u_ma, 1.0);
+}
+
 TEST(RigSupervisor, OperatedTakesTheControllersLawWithoutAnAck) {
   RigScript s(RigStart::kOperated);
   EXPECT_EQ(s.rig.phase(), RigPhase::kOperated);

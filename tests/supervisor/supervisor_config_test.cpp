@@ -67,7 +67,11 @@ TEST(SupervisorConfig, CrossFieldRulesAreChecked) {
 
   c = config::SupervisorConfig();
   c.set_initial_law("lqr");
-  EXPECT_NE(error_of(c).find("'lqr' is not one of the laws"), std::string::npos) << error_of(c);
+  EXPECT_NE(error_of(c).find("initial_law': unknown control law 'lqr'"), std::string::npos)
+      << error_of(c);
+  c.add_law("pid");
+  c.set_initial_law("narc");
+  EXPECT_NE(error_of(c).find("'narc' is not one of the laws"), std::string::npos) << error_of(c);
 
   c = config::SupervisorConfig();
   c.add_law("pid");
@@ -77,7 +81,7 @@ TEST(SupervisorConfig, CrossFieldRulesAreChecked) {
 
   c = config::SupervisorConfig();
   c.add_law("");
-  EXPECT_NE(error_of(c).find("empty law name"), std::string::npos) << error_of(c);
+  EXPECT_NE(error_of(c).find("law[0]': unknown control law ''"), std::string::npos) << error_of(c);
 
   c = config::SupervisorConfig();
   c.mutable_request()->set_max_age_s(-1.0);  // ranges are checked for programmatic configs too
