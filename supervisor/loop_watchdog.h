@@ -31,7 +31,8 @@ namespace ehs::supervisor {
 struct LoopWatchdogSettings {
   bool lockstep = true;
   std::int64_t period_ns = 0;       // T; 0: the watchdog is off (no period known)
-  std::int64_t plant_lost_ns = 0;   // LoopWatchdog.plant_lost_periods x T
+  // LoopWatchdog.plant_lost_periods x T (lockstep: at least the stall bound)
+  std::int64_t plant_lost_ns = 0;
   std::int64_t filter_lost_ns = 0;  // LoopWatchdog.filter_lost_periods x T
   std::uint64_t samples = 0;        // samples in the run (last seq samples-1); 0: unknown
 };

@@ -8,11 +8,19 @@
 namespace ehs::supervisor {
 namespace {
 
+// Lockstep has no period: a plant or filter that a loaded host paused for
+// tens of milliseconds is late, not lost (seen: a false "plant lost" after
+// 11.7 ms at load 9), so there every producer gets at least the controller's
+// bound, lockstep_stall_timeout_s. Real time keeps the periods alone.
 LoopWatchdogSettings watchdog_settings(const config::SupervisorConfig& c,
                                        const RigTimingSettings& t) {
   const auto& w = c.loop_watchdog();
-  return {t.lockstep, t.period_ns, static_cast<std::int64_t>(w.plant_lost_periods()) * t.period_ns,
-          static_cast<std::int64_t>(w.filter_lost_periods()) * t.period_ns, t.samples};
+  const std::int64_t floor_ns = t.lockstep ? t.stall_ns : 0;
+  const auto bound = [&](std::uint32_t periods) {
+    return std::max(static_cast<std::int64_t>(periods) * t.period_ns, floor_ns);
+  };
+  return {t.lockstep, t.period_ns, bound(w.plant_lost_periods()), bound(w.filter_lost_periods()),
+          t.samples};
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // Fast DDS 2.9 shared-memory port lock makes its peers abort), started by hand
 // as in rejoin_integration_test.cpp; the plant or the filter is SIGKILLed in a
 // running lockstep and real-time rig, and a participant of this test times the
-// first FAULT status from the kill on its own wall clock: within 20 ms, with
+// first FAULT status from the kill on its own wall clock: within 20 ms in real
+// time, within lockstep_stall_timeout_s (0.5 s) + 20 ms in lockstep, with
 // the right cause ("plant lost", "filter lost", never the valve requests), and
 // `ehsctl start` is refused naming it. The control: before the kill the same
 // run saw no fault at all. Domain 231 (the tests run serially: wall timing).
@@ -35,6 +36,8 @@ namespace ts = testing_support;
 
 constexpr const char* kDomain = "231";
 constexpr std::int64_t kReactionBoundNs = 20'000'000;
+// Lockstep: the watchdog waits the default lockstep_stall_timeout_s first.
+constexpr std::int64_t kLockstepStallNs = 500'000'000;
 
 // Every ehs/supervisor_status, as this test's participant receives it.
 class StatusWatch {
@@ -159,7 +162,12 @@ void kill_and_time(const char* clock, Victim victim) {
   std::printf("%s, %s killed: FAULT %.1f ms later: %s\n", clock,
               victim == Victim::kPlant ? "plant" : "filter", static_cast<double>(reaction) * 1e-6,
               reason.c_str());
-  EXPECT_LE(reaction, kReactionBoundNs) << "FAULT " << static_cast<double>(reaction) * 1e-6 << " ms after the kill";
+  const std::int64_t bound_ns = (real_time ? 0 : kLockstepStallNs) + kReactionBoundNs;
+  if (!real_time) {
+    // (the bound runs from the last answer, just before the kill)
+    EXPECT_GE(reaction, kLockstepStallNs - kReactionBoundNs) << "lockstep waits the stall bound";
+  }
+  EXPECT_LE(reaction, bound_ns) << "FAULT " << static_cast<double>(reaction) * 1e-6 << " ms after the kill";
   const std::string cause = victim == Victim::kPlant ? "plant lost: no sensor sample for "
                                                      : "filter lost: no filtered state for ";
   EXPECT_EQ(reason.rfind(cause, 0), 0u) << reason;
@@ -182,11 +190,11 @@ void kill_and_time(const char* clock, Victim victim) {
       << sup_log;
 }
 
-TEST(LoopWatchdogIntegration, LockstepPlantKilledIsPlantLostWithin20Ms) {
+TEST(LoopWatchdogIntegration, LockstepPlantKilledIsPlantLostAfterTheStallBound) {
   kill_and_time("LOCKSTEP", Victim::kPlant);
 }
 
-TEST(LoopWatchdogIntegration, LockstepFilterKilledIsFilterLostWithin20Ms) {
+TEST(LoopWatchdogIntegration, LockstepFilterKilledIsFilterLostAfterTheStallBound) {
   kill_and_time("LOCKSTEP", Victim::kFilter);
 }
 

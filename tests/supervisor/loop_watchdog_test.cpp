@@ -214,15 +214,19 @@ struct Rig {
   std::uint64_t id = 0;
 };
 
-TEST(RigSupervisorLoopWatchdog, DeadPlantLatchesPlantLostWithinTwentyMsAndStartIsRefusedWithIt) {
+// The bound: real time 10 T; lockstep at least the stall bound (500 ms here).
+std::int64_t lost_bound(bool lockstep) { return lockstep ? 500 * kMs : 10 * kT; }
+
+TEST(RigSupervisorLoopWatchdog, DeadPlantLatchesPlantLostWithinTheBoundAndStartIsRefusedWithIt) {
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     Rig r(lockstep);
     r.run(200);
     ASSERT_EQ(r.rig.mode(), Mode::kRunning);
-    const std::int64_t took = r.until_fault(100 * kMs);
+    const std::int64_t took = r.until_fault(1000 * kMs);
     ASSERT_GE(took, 0) << "no fault";
-    EXPECT_LE(took, 20 * kMs);
+    EXPECT_GE(took, lost_bound(lockstep));
+    EXPECT_LE(took, lost_bound(lockstep) + 10 * kMs);
     const std::string reason = r.rig.fault_reason();
     EXPECT_EQ(reason.rfind("plant lost: no sensor sample for", 0), 0u) << reason;
     EXPECT_NE(reason.find("after sample 199 at t=0.199 s"), std::string::npos) << reason;
@@ -262,13 +266,13 @@ TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
     // the pending one), no filtered state, so no request either.
     const std::int64_t from = r.now;
     std::uint64_t k = 200;
-    while (r.rig.mode() != Mode::kFault && r.now - from < 100 * kMs) {
+    while (r.rig.mode() != Mode::kFault && r.now - from < 1000 * kMs) {
       if (!lockstep || r.out.commands.back().stamp.seq + 1 == k) r.sensor(k++);
       r.rig.poll(r.now + kT / 2);
       r.now += kT;
     }
     ASSERT_EQ(r.rig.mode(), Mode::kFault);
-    EXPECT_LE(r.now - from, 20 * kMs);
+    EXPECT_LE(r.now - from, lost_bound(lockstep) + 10 * kMs);
     const std::string reason = r.rig.fault_reason();
     EXPECT_EQ(reason.rfind("filter lost: no filtered state for", 0), 0u) << reason;
     EXPECT_EQ(reason.find("missing"), std::string::npos) << reason;
@@ -278,6 +282,22 @@ TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
     ASSERT_EQ(r.out.commands.size(), sent + 1);
     EXPECT_EQ(r.out.commands.back().stamp.seq, k);
     EXPECT_EQ(r.out.commands.back().u_ma, 0.0);
+  }
+}
+
+// A loaded host pauses a lockstep plant for tens of milliseconds (a false
+// "plant lost" after 11.7 ms was seen at load 9 before lockstep got the stall
+// bound): late, not lost; the run goes on. Real time faults on the same pause.
+TEST(RigSupervisorLoopWatchdog, ALockstepPlantPausedByTheHostForAHundredMsIsNotLost) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    Rig r(lockstep);
+    r.run(200);
+    for (std::int64_t paused = 0; paused < 100 * kMs; paused += kT) {
+      r.now += kT;
+      r.rig.poll(r.now);
+    }
+    EXPECT_EQ(r.rig.mode(), lockstep ? Mode::kRunning : Mode::kFault) << r.rig.fault_reason();
   }
 }
 
