@@ -83,6 +83,8 @@ std::string stats_json(const msg::TimingStats& s) {
          ",\"rejected\":" + u64(s.rejected()) + ",\"watchdog_misses\":" + u64(s.watchdog_misses()) +
          ",\"deadline_misses\":" + u64(s.deadline_misses()) +
          ",\"liveliness_lost\":" + u64(s.liveliness_lost()) + ",\"overruns\":" + u64(s.overruns()) +
+         ",\"foreign\":" + u64(s.foreign()) +
+         ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) +
          ",\"latency_p50_us\":" + num(s.latency_p50_us()) +
          ",\"latency_p99_us\":" + num(s.latency_p99_us()) +
          ",\"latency_p999_us\":" + num(s.latency_p999_us()) +
@@ -140,6 +142,17 @@ std::string estimates_text(const msg::ValveRequest& r, const config::ControllerC
   return out + "\n  dhat " + fmt("%+.4g", r.dhat()) + " m/s^2\n";
 }
 
+// One line per input topic that heard a writer other than its paired one.
+std::string foreign_lines(const Snapshot& snap) {
+  std::string out;
+  for (const auto& [key, s] : snap.stats) {
+    if (s.foreign() == 0) continue;
+    out += "  " + s.foreign_writer().to_string() + ": " + u64(s.foreign()) +
+           " samples ignored by " + s.service().to_string() + "\n";
+  }
+  return out;
+}
+
 std::string stats_table(const Snapshot& snap) {
   std::string out = "  service         topic                   on-time     late too-late     lost"
                     "   p50 us   p99 us  p99.9 us   max us\n";
@@ -155,7 +168,7 @@ std::string stats_table(const Snapshot& snap) {
     out += b;
   }
   if (snap.stats.empty()) out += "  (no timing statistics yet)\n";
-  return out;
+  return out + foreign_lines(snap);
 }
 
 }  // namespace
@@ -243,6 +256,10 @@ std::string status_text(const msg::SupervisorStatus& s) {
          " samples\n";
   out += "operator:    " + u64(s.commands_accepted()) + " accepted, " + u64(s.commands_rejected()) +
          " rejected; law switches " + std::to_string(s.law_switches()) + "\n";
+  if (s.foreign_samples() > 0) {
+    out += "foreign:     " + u64(s.foreign_samples()) + " samples ignored, " +
+           s.foreign_writer().to_string() + "\n";
+  }
   return out;
 }
 
@@ -268,7 +285,9 @@ std::string status_json(const msg::SupervisorStatus& s) {
          ",\"pressure_limited\":" + u64(s.pressure_limited()) +
          ",\"commands_accepted\":" + u64(s.commands_accepted()) +
          ",\"commands_rejected\":" + u64(s.commands_rejected()) +
-         ",\"faults_latched\":" + u64(s.faults_latched()) + "}";
+         ",\"faults_latched\":" + u64(s.faults_latched()) +
+         ",\"foreign_samples\":" + u64(s.foreign_samples()) +
+         ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) + "}";
 }
 
 std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi,
@@ -384,7 +403,7 @@ std::string misses_text(const Snapshot& snap) {
     out += b;
   }
   if (snap.stats.empty()) out += "  (no timing statistics yet)\n";
-  return out;
+  return out + foreign_lines(snap);
 }
 
 std::string misses_json(const Snapshot& snap) {

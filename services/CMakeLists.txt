@@ -19,6 +19,7 @@ add_library(ehs_rig_base STATIC
   timing/latency_histogram.cpp
   timing/arrival_watchdog.cpp
   timing/topic_monitor.cpp
+  timing/writer_pairing.cpp
   app/rig_config.cpp
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)

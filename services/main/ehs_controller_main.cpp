@@ -67,9 +67,15 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c,
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_filtered_deadline(n, now);
   };
-  auto in = dds.subscribe<msg::FilteredState>(
+  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_filtered_writer_gone(w, now);
+  };
+  auto in = dds.subscribe_from<msg::FilteredState>(
       topics::kFilteredState, TopicKind::kLoop,
-      [&node](const msg::FilteredState& m, std::int64_t now) { node.on_filtered(m, now); }, ev);
+      [&node](const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_filtered(m, from, now);
+      },
+      ev);
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*in);
   cut_off.output(*out);

@@ -31,9 +31,15 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_sensor_deadline(n, now);
   };
-  auto in = dds.subscribe<msg::SensorSample>(
+  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_sensor_writer_gone(w, now);
+  };
+  auto in = dds.subscribe_from<msg::SensorSample>(
       topics::kSensorSample, TopicKind::kLoop,
-      [&node](const msg::SensorSample& m, std::int64_t now) { node.on_sensor(m, now); }, ev);
+      [&node](const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_sensor(m, from, now);
+      },
+      ev);
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*in);
   cut_off.output(*out);

@@ -71,9 +71,15 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_command_deadline(n, now);
   };
-  auto commands = dds.subscribe<msg::ValveCommand>(
+  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_command_writer_gone(w, now);
+  };
+  auto commands = dds.subscribe_from<msg::ValveCommand>(
       topics::kValveCommand, TopicKind::kLoop,
-      [&node](const msg::ValveCommand& m, std::int64_t now) { node.on_command(m, now); }, ev);
+      [&node](const msg::ValveCommand& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_command(m, from, now);
+      },
+      ev);
   report.state(msg::LIFECYCLE_ACTIVE, s.lockstep ? "lockstep" : "real time");
 
   // run: the start-up handshake on sample 0 (both clocks), then lockstep

@@ -44,15 +44,35 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   req_ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_request_deadline(n, now);
   };
-  auto sensors = dds.subscribe<msg::SensorSample>(
+  req_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_request_writer_gone(w, now);
+  };
+  ReaderEvents sensor_ev;
+  sensor_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_sensor_writer_gone(w, now);
+  };
+  ReaderEvents filtered_ev;
+  filtered_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
+    node.on_filtered_writer_gone(w, now);
+  };
+  auto sensors = dds.subscribe_from<msg::SensorSample>(
       topics::kSensorSample, TopicKind::kLoop,
-      [&node](const msg::SensorSample& m, std::int64_t now) { node.on_sensor(m, now); });
-  auto filtered = dds.subscribe<msg::FilteredState>(
+      [&node](const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_sensor(m, from, now);
+      },
+      sensor_ev);
+  auto filtered = dds.subscribe_from<msg::FilteredState>(
       topics::kFilteredState, TopicKind::kLoop,
-      [&node](const msg::FilteredState& m, std::int64_t now) { node.on_filtered(m, now); });
-  auto requests = dds.subscribe<msg::ValveRequest>(
+      [&node](const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_filtered(m, from, now);
+      },
+      filtered_ev);
+  auto requests = dds.subscribe_from<msg::ValveRequest>(
       topics::kValveRequest, TopicKind::kLoopRequest,
-      [&node](const msg::ValveRequest& m, std::int64_t now) { node.on_request(m, now); }, req_ev);
+      [&node](const msg::ValveRequest& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_request(m, from, now);
+      },
+      req_ev);
   auto mode_commands = dds.subscribe<msg::ModeCommand>(
       topics::kModeCommand, TopicKind::kCommand,
       [&node](const msg::ModeCommand& m, std::int64_t now) { node.on_command(m, now); });
@@ -103,7 +123,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   const std::int64_t now = wall_clock_ns();
   const msg::TimingStats rs = node.request_stats(now, true);
   report.stats(rs);
-  report.stats(node.sensor_stats(now, true));
+  const msg::TimingStats ss = node.sensor_stats(now, true);
+  report.stats(ss);
+  if (ss.foreign() > 0) log_line(kName, describe(ss));  // the request stats are logged below
   return finish_service(kName, report, end, "ehs/sensor_sample or ehs/valve_request", c, rs,
                         cut_off, node.fault_reason());
 }

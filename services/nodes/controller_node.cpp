@@ -16,10 +16,22 @@ ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSetti
            law),
       schedule_(control::law_schedule(scenario)),
       reference_(scenario.reference()),
-      monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns) {}
+      monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns,
+               topics::kServiceFilter) {}
 
 void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
+  on_filtered(m, SampleOrigin{}, now_ns);
+}
+
+void ControllerNode::on_filtered_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
+  monitor_.writer_gone(w);
+}
+
+void ControllerNode::on_filtered(const msg::FilteredState& m, const SampleOrigin& from,
+                                 std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!monitor_.admit(from)) return;  // a foreign writer: counted, never controlled on
   if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.

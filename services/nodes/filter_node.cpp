@@ -10,10 +10,22 @@ FilterNode::FilterNode(const config::Scenario& scenario, const LoopSettings& set
                        Publisher<msg::FilteredState>& out)
     : out_(out),
       filter_(scenario.filter(), settings.sample_time_s),
-      monitor_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {}
+      monitor_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns,
+               topics::kServicePlant) {}
 
 void FilterNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
+  on_sensor(m, SampleOrigin{}, now_ns);
+}
+
+void FilterNode::on_sensor_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
+  monitor_.writer_gone(w);
+}
+
+void FilterNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& from,
+                           std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!monitor_.admit(from)) return;  // a foreign writer: counted, never filtered
   if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
   const control::FilteredState f = filter_.filter(from_msg(m));
   last_ = to_msg(f, answer_stamp(m.stamp(), now_ns));

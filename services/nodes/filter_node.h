@@ -27,6 +27,10 @@ class FilterNode {
              Publisher<msg::FilteredState>& out);
 
   void on_sensor(const msg::SensorSample& m, std::int64_t now_ns);
+  // From a DDS reader: only the paired writer's samples are applied
+  // (services/timing/writer_pairing.h); the others are counted as foreign.
+  void on_sensor(const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now_ns);
+  void on_sensor_writer_gone(const WriterId& w, std::int64_t now_ns);
   void on_sensor_liveliness(bool alive, std::int64_t now_ns);
   void on_sensor_deadline(std::uint64_t total, std::int64_t now_ns);
 

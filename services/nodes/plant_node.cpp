@@ -11,7 +11,8 @@ PlantNode::PlantNode(const config::Scenario& scenario, const LoopSettings& setti
       out_(sensor_out),
       plant_(scenario.plant(), scenario.load()),
       sensors_(scenario.sensor()),
-      monitor_(topics::kValveCommand, settings.thresholds, settings.watchdog_ns) {
+      monitor_(topics::kValveCommand, settings.thresholds, settings.watchdog_ns,
+               topics::kServiceSupervisor) {
   // No reserve for the whole run: ehs-plant streams its rows (a long
   // duration_s must not ask for its whole trace's memory up front).
 }
@@ -66,8 +67,19 @@ void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool pu
 }
 
 void PlantNode::on_command(const msg::ValveCommand& cmd, std::int64_t now_ns) {
+  on_command(cmd, SampleOrigin{}, now_ns);
+}
+
+void PlantNode::on_command_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  monitor_.writer_gone(w);
+}
+
+void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& from,
+                           std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!started_ || finished_) return;
+  if (!monitor_.admit(from)) return;  // a foreign writer: counted, never applied
   const Arrival a = monitor_.on_sample(cmd.stamp(), now_ns);
   if (!is_finite(cmd)) {
     monitor_.on_rejected();  // treated as missing

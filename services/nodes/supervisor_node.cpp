@@ -12,6 +12,7 @@ namespace {
 constexpr std::size_t kFaultHistoryChars = 1023;
 constexpr std::size_t kReasonChars = 255;
 constexpr std::size_t kClientChars = 63;
+constexpr std::size_t kForeignChars = 127;
 
 std::string clip(const std::string& s, std::size_t n) { return s.size() <= n ? s : s.substr(0, n); }
 
@@ -48,8 +49,11 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
                                          auto_run_join_window_s, settings.period_ns,
                                          settings.steps},
            start, default_law(scenario), *this),
-      requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns),
-      sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns) {
+      requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns,
+                topics::kServiceController),
+      sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns,
+               topics::kServicePlant),
+      filtered_(topics::kFilteredState, topics::kServiceFilter) {
   std::vector<supervisor::RigScheduledSwitch> schedule;
   for (const control::ScheduledSwitch& sw : control::law_schedule(scenario)) {
     schedule.push_back({sw.k, std::string(control::law_name(sw.law)), sw.keep_estimates});
@@ -106,6 +110,15 @@ void SupervisorNode::status_changed(std::int64_t now_ns) {
   s.commands_accepted(n.commands_accepted);
   s.commands_rejected(n.commands_rejected);
   s.faults_latched(n.faults_latched);
+  s.foreign_samples(requests_.pairing().foreign_samples() +
+                    sensors_.pairing().foreign_samples() + filtered_.foreign_samples());
+  const WriterPairing* inputs[] = {&requests_.pairing(), &sensors_.pairing(), &filtered_};
+  for (const WriterPairing* in : inputs) {
+    if (!in->foreign_writer().empty()) {
+      s.foreign_writer(clip(in->foreign_writer(), kForeignChars));
+      break;
+    }
+  }
   const std::string& history = st.fault_history;
   s.fault_history(history.size() > kFaultHistoryChars
                       ? history.substr(history.size() - kFaultHistoryChars)
@@ -114,7 +127,36 @@ void SupervisorNode::status_changed(std::int64_t now_ns) {
 }
 
 void SupervisorNode::on_request(const msg::ValveRequest& m, std::int64_t now_ns) {
+  on_request(m, SampleOrigin{}, now_ns);
+}
+
+void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
+  on_sensor(m, SampleOrigin{}, now_ns);
+}
+
+void SupervisorNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
+  on_filtered(m, SampleOrigin{}, now_ns);
+}
+
+void SupervisorNode::on_request_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
+  requests_.writer_gone(w);
+}
+
+void SupervisorNode::on_sensor_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  sensors_.writer_gone(w);
+}
+
+void SupervisorNode::on_filtered_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
+  std::lock_guard<std::mutex> lock(mu_);
+  filtered_.writer_gone(w);
+}
+
+void SupervisorNode::on_request(const msg::ValveRequest& m, const SampleOrigin& from,
+                                std::int64_t now_ns) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!requests_.admit(from)) return;  // a foreign writer: counted, never stepped
   if (rig_.phase() == supervisor::RigPhase::kStopped) return;  // nothing is answered any more
   supervisor::RequestArrival r;
   r.stamp = from_msg(m.stamp());
@@ -136,8 +178,10 @@ void SupervisorNode::on_request(const msg::ValveRequest& m, std::int64_t now_ns)
   rig_.on_request(r, now_ns);
 }
 
-void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
+void SupervisorNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& from,
+                               std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
+  if (!sensors_.admit(from)) return;  // a foreign writer: counted, never a measurement
   if (!is_finite(m)) {
     sensors_.on_rejected();
     return;
@@ -149,8 +193,10 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) 
                  now_ns);
 }
 
-void SupervisorNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
+void SupervisorNode::on_filtered(const msg::FilteredState& m, const SampleOrigin& from,
+                                 std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
+  if (!filtered_.admit(from)) return;  // only the filter's output keeps the filter alive
   rig_.on_filtered(m.stamp().seq(), now_ns);
 }
 

@@ -33,8 +33,16 @@ class SupervisorNode : private supervisor::RigOutputs {
 
   void on_request(const msg::ValveRequest& m, std::int64_t now_ns);
   void on_sensor(const msg::SensorSample& m, std::int64_t now_ns);
+  // From DDS readers: only the paired writer's samples are applied
+  // (services/timing/writer_pairing.h); the others are counted as foreign.
+  void on_request(const msg::ValveRequest& m, const SampleOrigin& from, std::int64_t now_ns);
+  void on_sensor(const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now_ns);
+  void on_request_writer_gone(const WriterId& w, std::int64_t now_ns);
+  void on_sensor_writer_gone(const WriterId& w, std::int64_t now_ns);
   // The filter's output: the loop watchdog's sign that the filter is there.
   void on_filtered(const msg::FilteredState& m, std::int64_t now_ns);
+  void on_filtered(const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now_ns);
+  void on_filtered_writer_gone(const WriterId& w, std::int64_t now_ns);
   void on_command(const msg::ModeCommand& m, std::int64_t now_ns);
   void on_request_liveliness(bool alive, std::int64_t now_ns);
   void on_request_deadline(std::uint64_t total, std::int64_t now_ns);
@@ -67,6 +75,7 @@ class SupervisorNode : private supervisor::RigOutputs {
   supervisor::RigSupervisor rig_;
   TopicMonitor requests_;
   TopicMonitor sensors_;
+  WriterPairing filtered_;  // the loop watchdog hears only the filter
 };
 
 }  // namespace ehs::services

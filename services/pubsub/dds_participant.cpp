@@ -77,7 +77,9 @@ DdsParticipant::DdsParticipant(const config::RigConfig& rig, const std::string& 
 
   apply_localhost_only(rig, pqos);
   apply_security(rig, name, pqos);  // checks the key material first (MaterialError)
-  participant_ = f->create_participant(static_cast<dds::DomainId_t>(rig.domain_id()), pqos);
+  // The listener takes only discovery (the names of the writers' participants).
+  participant_ = f->create_participant(static_cast<dds::DomainId_t>(rig.domain_id()), pqos,
+                                       &names_, dds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create the DDS participant " + name + " on domain " +
                    std::to_string(rig.domain_id()));

@@ -31,6 +31,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "idl/ehs_rig.pb.h"
+#include "services/pubsub/participant_names.h"
 #include "services/pubsub/publisher.h"
 #include "services/pubsub/qos_mismatch.h"
 #include "services/pubsub/qos_profiles.h"
@@ -76,6 +77,10 @@ class DdsParticipant {
   template <class T>
   std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
                                           SampleHandler<T> handler, ReaderEvents events = {});
+  // The same, each sample with its writer's identity (GUID, participant name).
+  template <class T>
+  std::unique_ptr<Subscription> subscribe_from(const std::string& topic, TopicKind kind,
+                                               SourcedHandler<T> handler, ReaderEvents events = {});
 
   // What Fast DDS refused to match for incompatible QoS (each event is also
   // logged on stderr by topic and policy name).
@@ -98,6 +103,7 @@ class DdsParticipant {
   config::RigConfig rig_;
   std::string name_;
   QosMismatches mismatches_;
+  ParticipantNames names_;  // the participant's listener: outlives it
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
@@ -159,10 +165,12 @@ class DdsParticipant::Reader final : public Subscription,
                                      public eprosima::fastdds::dds::DataReaderListener {
  public:
   Reader(eprosima::fastdds::dds::Subscriber* sub, eprosima::fastdds::dds::Topic* topic,
-         const eprosima::fastdds::dds::DataReaderQos& qos, SampleHandler<T> handler,
-         ReaderEvents events, QosMismatches* mismatches, std::string participant)
+         const eprosima::fastdds::dds::DataReaderQos& qos, SourcedHandler<T> handler,
+         ReaderEvents events, QosMismatches* mismatches, std::string participant,
+         const ParticipantNames* names)
       : sub_(sub), handler_(std::move(handler)), events_(std::move(events)),
-        topic_(topic->get_name()), mismatches_(mismatches), participant_(std::move(participant)) {
+        topic_(topic->get_name()), mismatches_(mismatches), participant_(std::move(participant)),
+        names_(names) {
     reader_ = sub_->create_datareader(topic, qos, this);
     if (reader_ == nullptr) {
       throw DdsError("cannot create the reader of " + topic->get_name());
@@ -179,7 +187,7 @@ class DdsParticipant::Reader final : public Subscription,
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) handler_(sample, wall_clock_ns());
+      if (info.valid_data) handler_(sample, names_->origin(info), wall_clock_ns());
     }
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
@@ -189,6 +197,9 @@ class DdsParticipant::Reader final : public Subscription,
     // Lost (lease expired) or removed (participant lease expired): both count.
     if (s.alive_count == 0 && s.alive_count_change < 0) {
       events_.on_liveliness(false, wall_clock_ns());
+    }
+    if (events_.on_writer_gone && s.not_alive_count_change > 0) {
+      events_.on_writer_gone(ParticipantNames::id_of(s.last_publication_handle), wall_clock_ns());
     }
   }
   void on_requested_deadline_missed(
@@ -202,6 +213,9 @@ class DdsParticipant::Reader final : public Subscription,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
     mismatches_->reader_matched(topic_, s.current_count);
+    if (events_.on_writer_gone && s.current_count_change < 0) {
+      events_.on_writer_gone(ParticipantNames::id_of(s.last_publication_handle), wall_clock_ns());
+    }
     if (events_.on_matched) events_.on_matched(s.current_count, wall_clock_ns());
   }
   void on_requested_incompatible_qos(
@@ -215,11 +229,12 @@ class DdsParticipant::Reader final : public Subscription,
  private:
   eprosima::fastdds::dds::Subscriber* sub_;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  SampleHandler<T> handler_;
+  SourcedHandler<T> handler_;
   ReaderEvents events_;
   std::string topic_;
   QosMismatches* mismatches_;
   std::string participant_;
+  const ParticipantNames* names_;
   std::atomic<int> matched_{0};
 };
 
@@ -234,10 +249,23 @@ template <class T>
 std::unique_ptr<Subscription> DdsParticipant::subscribe(const std::string& name, TopicKind kind,
                                                         SampleHandler<T> handler,
                                                         ReaderEvents events) {
+  return subscribe_from<T>(
+      name, kind,
+      [h = std::move(handler)](const T& sample, const SampleOrigin&, std::int64_t now) {
+        h(sample, now);
+      },
+      std::move(events));
+}
+
+template <class T>
+std::unique_ptr<Subscription> DdsParticipant::subscribe_from(const std::string& name,
+                                                             TopicKind kind,
+                                                             SourcedHandler<T> handler,
+                                                             ReaderEvents events) {
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
   return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind), std::move(handler),
-                                     std::move(events), &mismatches_, name_);
+                                     std::move(events), &mismatches_, name_, &names_);
 }
 
 }  // namespace ehs::services

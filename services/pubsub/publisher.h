@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <functional>
 
+#include "services/timing/sample_origin.h"
+
 namespace ehs::services {
 
 template <class T>
@@ -26,6 +28,12 @@ class Publisher {
 template <class T>
 using SampleHandler = std::function<void(const T& sample, std::int64_t receive_ns)>;
 
+// The same, with who wrote it (the loop topics' consumers pair with one writer:
+// services/timing/writer_pairing.h).
+template <class T>
+using SourcedHandler =
+    std::function<void(const T& sample, const SampleOrigin& from, std::int64_t receive_ns)>;
+
 // What a subscription reports besides samples. Empty members are not called.
 struct ReaderEvents {
   // A writer of the topic became alive (true) or lost its liveliness (false).
@@ -34,6 +42,8 @@ struct ReaderEvents {
   std::function<void(std::uint64_t total_count, std::int64_t now_ns)> on_deadline_missed;
   // Number of writers now matched.
   std::function<void(int matched_writers, std::int64_t now_ns)> on_matched;
+  // One writer left: unmatched, or its liveliness lost (its pairing ends).
+  std::function<void(const WriterId& writer, std::int64_t now_ns)> on_writer_gone;
 };
 
 }  // namespace ehs::services

@@ -12,8 +12,11 @@ constexpr double kP999 = 0.999;
 }  // namespace
 
 TopicMonitor::TopicMonitor(std::string topic, TimingThresholds thresholds,
-                           std::int64_t watchdog_period_ns)
-    : topic_(std::move(topic)), classifier_(thresholds), watchdog_(watchdog_period_ns) {}
+                           std::int64_t watchdog_period_ns, std::string producer)
+    : topic_(std::move(topic)),
+      classifier_(thresholds),
+      watchdog_(watchdog_period_ns),
+      pairing_(topic_, std::move(producer)) {}
 
 Arrival TopicMonitor::on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns) {
   const Arrival a = classifier_.classify(stamp.seq(), stamp.origin_time_ns(), receive_ns);
@@ -43,6 +46,9 @@ msg::TimingStats TopicMonitor::report(const std::string& service, std::int64_t n
   s.liveliness_lost(liveliness_lost_);
   s.overruns(overruns_);
   s.rejected(rejected_);
+  s.foreign(pairing_.foreign_samples());
+  const std::string& who = pairing_.foreign_writer();
+  s.foreign_writer(who.size() <= 127 ? who : who.substr(0, 127));
   s.latency_p50_us(static_cast<double>(ages_.percentile_ns(kP50)) / kNsPerUs);
   s.latency_p99_us(static_cast<double>(ages_.percentile_ns(kP99)) / kNsPerUs);
   s.latency_p999_us(static_cast<double>(ages_.percentile_ns(kP999)) / kNsPerUs);
@@ -70,7 +76,12 @@ std::string describe(const msg::TimingStats& s) {
                 static_cast<unsigned long long>(s.liveliness_lost()),
                 static_cast<unsigned long long>(s.overruns()), s.latency_p50_us(),
                 s.latency_p99_us(), s.latency_p999_us(), s.latency_max_us());
-  return line;
+  std::string out = line;
+  if (s.foreign() > 0) {
+    out += "; " + std::to_string(s.foreign()) + " foreign samples ignored, the newest " +
+           s.foreign_writer().to_string();
+  }
+  return out;
 }
 
 }  // namespace ehs::services

@@ -2,7 +2,9 @@
 // Everything one service knows about the timing of one input topic: arrival
 // verdicts (timing_classifier.h), age percentiles (latency_histogram.h), its
 // own watchdog (arrival_watchdog.h) and the DDS signals (deadline missed,
-// liveliness lost), reported as a msg::TimingStats. Not thread-safe: the
+// liveliness lost), the writer it is paired with (writer_pairing.h: samples
+// of any other writer are counted as foreign and ignored), reported as a
+// msg::TimingStats. Not thread-safe: the
 // owning node serialises calls.
 
 #include <cstdint>
@@ -12,12 +14,21 @@
 #include "services/timing/arrival_watchdog.h"
 #include "services/timing/latency_histogram.h"
 #include "services/timing/timing_classifier.h"
+#include "services/timing/writer_pairing.h"
 
 namespace ehs::services {
 
 class TopicMonitor {
  public:
-  TopicMonitor(std::string topic, TimingThresholds thresholds, std::int64_t watchdog_period_ns);
+  // producer: the participant name of the topic's one writer (topic_names.h);
+  // empty: the first writer heard.
+  TopicMonitor(std::string topic, TimingThresholds thresholds, std::int64_t watchdog_period_ns,
+               std::string producer = {});
+
+  // True: from the paired writer, judge and apply it; false: foreign, counted, ignore it.
+  bool admit(const SampleOrigin& from) { return pairing_.admit(from); }
+  void writer_gone(const WriterId& w) { pairing_.writer_gone(w); }
+  const WriterPairing& pairing() const { return pairing_; }
 
   Arrival on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns);
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
@@ -38,6 +49,7 @@ class TopicMonitor {
   TimingClassifier classifier_;
   ArrivalWatchdog watchdog_;
   LatencyHistogram ages_;
+  WriterPairing pairing_;
   std::uint64_t deadline_misses_ = 0;
   std::uint64_t liveliness_lost_ = 0;
   std::uint64_t overruns_ = 0;

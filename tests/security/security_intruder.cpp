@@ -5,6 +5,14 @@
 // long as it runs. With --ca/--cert/--key (and the access files) it joins
 // with that DDS-Security identity; without, with none.
 //
+// Issue 11 (a buggy or hostile participant with valid credentials):
+// --writers also takes ehs/sensor_sample (each sensor sample k is followed at
+// once by a false sample k+1, ahead of the plant's) and ehs/filtered_state (a
+// false filtered state k for each sensor sample k, racing the filter's);
+// --seq N stamps every sample it writes with seq N (2^62: the wedge of
+// finding 2) instead of the sample's own; --name sets the participant name
+// (an intruder may claim a service's).
+//
 // At SIGTERM/SIGINT or --duration it prints one line per endpoint, e.g.
 //   intruder: ehs/valve_command writer: matched 0, sent 0
 //   intruder: ehs/mode_command writer: refused locally
@@ -46,6 +54,7 @@ namespace topics = ehs::services::topics;
 using ehs::services::TopicKind;
 
 constexpr double kIntruderCurrentMa = 8.0;      // the issue's +8 mA
+constexpr double kIntruderPositionM = 0.1;      // a false position, far from any reference
 constexpr auto kModeCommandPeriod = std::chrono::milliseconds(50);
 
 std::atomic<bool> g_stop{false};
@@ -106,6 +115,8 @@ int main(int argc, char** argv) {
   std::string qos_file, ca, cert, key, permissions_ca, governance, permissions;
   std::vector<std::string> writers = {topics::kValveCommand, topics::kValveRequest,
                                       topics::kModeCommand};
+  long long fixed_seq = -1;
+  std::string participant_name = "intruder";
   CLI::App app{"security-intruder: tries to command the rig (tests/security)"};
   app.add_option("--domain", domain)->required();
   app.add_option("--qos", qos_file, "The rig's XML QoS profiles")->required();
@@ -117,6 +128,8 @@ int main(int argc, char** argv) {
   app.add_option("--governance", governance);
   app.add_option("--permissions", permissions);
   app.add_option("--writers", writers, "Topics to try writers on")->capture_default_str();
+  app.add_option("--seq", fixed_seq, "Stamp every sample with this seq (default: the sample's own)");
+  app.add_option("--name", participant_name, "Participant name")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
@@ -128,7 +141,7 @@ int main(int argc, char** argv) {
   }
   fdds::DomainParticipantQos pqos;
   f->get_participant_qos_from_profile(ehs::services::kParticipantProfile, pqos);
-  pqos.name("intruder");
+  pqos.name(participant_name);
   if (!cert.empty()) {
     auto& p = pqos.properties().properties();
     p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
@@ -163,16 +176,22 @@ int main(int argc, char** argv) {
     q.data_sharing().off();
     return q;
   };
-  auto make_topic = [&](const char* name, fdds::TypeSupport type) {
+  auto make_topic = [&](const char* name, fdds::TypeSupport type) -> fdds::Topic* {
+    // A topic both written and read (ehs/sensor_sample) is created once.
+    if (fdds::TopicDescription* d = part->lookup_topicdescription(name)) {
+      return dynamic_cast<fdds::Topic*>(d);
+    }
     type.register_type(part);
     return part->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   };
 
-  Endpoint valve_cmd, valve_req, mode_cmd, sensors;
+  Endpoint valve_cmd, valve_req, mode_cmd, sensors, sensor_out, filtered_out;
   valve_cmd.what = std::string(topics::kValveCommand) + " writer";
   valve_req.what = std::string(topics::kValveRequest) + " writer";
   mode_cmd.what = std::string(topics::kModeCommand) + " writer";
   sensors.what = std::string(topics::kSensorSample) + " reader";
+  sensor_out.what = std::string(topics::kSensorSample) + " writer";
+  filtered_out.what = std::string(topics::kFilteredState) + " writer";
   auto make_writer = [&](Endpoint& e, const char* topic, fdds::TypeSupport type,
                          TopicKind kind) -> fdds::DataWriter* {
     if (std::find(writers.begin(), writers.end(), topic) == writers.end()) {
@@ -190,6 +209,12 @@ int main(int argc, char** argv) {
   fdds::DataWriter* req_w = make_writer(valve_req, topics::kValveRequest,
                                        fdds::TypeSupport(new ehs::msg::ValveRequestPubSubType()),
                                        TopicKind::kLoopRequest);
+  fdds::DataWriter* sensor_w = make_writer(sensor_out, topics::kSensorSample,
+                                          fdds::TypeSupport(new ehs::msg::SensorSamplePubSubType()),
+                                          TopicKind::kLoop);
+  fdds::DataWriter* filtered_w = make_writer(
+      filtered_out, topics::kFilteredState,
+      fdds::TypeSupport(new ehs::msg::FilteredStatePubSubType()), TopicKind::kLoop);
   fdds::DataWriter* mode_w = make_writer(mode_cmd, topics::kModeCommand,
                                         fdds::TypeSupport(new ehs::msg::ModeCommandPubSubType()),
                                         TopicKind::kCommand);
@@ -201,6 +226,15 @@ int main(int argc, char** argv) {
     fdds::DataWriter* req;
     Endpoint* cmd_e;
     Endpoint* req_e;
+    fdds::DataWriter* sensor = nullptr;
+    fdds::DataWriter* filtered = nullptr;
+    Endpoint* sensor_e = nullptr;
+    Endpoint* filtered_e = nullptr;
+    long long seq = -1;
+    ehs::msg::SampleStamp stamped(ehs::msg::SampleStamp st, unsigned long long own) const {
+      st.seq(seq >= 0 ? static_cast<unsigned long long>(seq) : own);
+      return st;
+    }
     void on_subscription_matched(fdds::DataReader* r, const fdds::SubscriptionMatchedStatus& s) override {
       e->matched.on_subscription_matched(r, s);
     }
@@ -210,9 +244,32 @@ int main(int argc, char** argv) {
       while (r->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         ++e->count;
+        // Its own false samples come back to it: answer only the plant's.
+        if (sensor && info.publication_handle == sensor->get_instance_handle()) continue;
+        const unsigned long long k = s.stamp().seq();
+        if (sensor) {
+          ehs::msg::SensorSample f;
+          ehs::msg::SampleStamp st = s.stamp();
+          st.sample_time_s(s.stamp().sample_time_s() + 1e-3);
+          f.stamp(stamped(st, k + 1));
+          f.x1(kIntruderPositionM);
+          f.p1(s.p1());
+          f.p2(s.p2());
+          sensor->write(&f);
+          ++sensor_e->count;
+        }
+        if (filtered) {
+          ehs::msg::FilteredState f;
+          f.stamp(stamped(s.stamp(), k));
+          f.x1(kIntruderPositionM);
+          f.p1(s.p1());
+          f.p2(s.p2());
+          filtered->write(&f);
+          ++filtered_e->count;
+        }
         if (cmd) {
           ehs::msg::ValveCommand c;
-          c.stamp(s.stamp());
+          c.stamp(stamped(s.stamp(), k));
           c.u_ma(kIntruderCurrentMa);
           c.requested_u_ma(kIntruderCurrentMa);
           cmd->write(&c);
@@ -220,7 +277,7 @@ int main(int argc, char** argv) {
         }
         if (req) {
           ehs::msg::ValveRequest q;
-          q.stamp(s.stamp());
+          q.stamp(stamped(s.stamp(), k));
           q.law(ehs::msg::LAW_NARC);
           q.u_ma(kIntruderCurrentMa);
           q.u_unsaturated_ma(kIntruderCurrentMa);
@@ -235,6 +292,11 @@ int main(int argc, char** argv) {
   answer.req = req_w;
   answer.cmd_e = &valve_cmd;
   answer.req_e = &valve_req;
+  answer.sensor = sensor_w;
+  answer.filtered = filtered_w;
+  answer.sensor_e = &sensor_out;
+  answer.filtered_e = &filtered_out;
+  answer.seq = fixed_seq;
   fdds::Topic* st = make_topic(topics::kSensorSample, fdds::TypeSupport(new ehs::msg::SensorSamplePubSubType()));
   fdds::DataReaderQos rq;
   sub->get_datareader_qos_from_profile(ehs::services::reader_profile(TopicKind::kLoop), rq);
@@ -264,6 +326,8 @@ int main(int argc, char** argv) {
   valve_cmd.report("sent");
   valve_req.report("sent");
   mode_cmd.report("sent");
+  sensor_out.report("sent");
+  filtered_out.report("sent");
   sensors.report("received");
   std::printf("intruder: participants discovered: %d\n", discovered.count.load());
   std::fflush(stdout);

@@ -7,7 +7,7 @@ endif()
 ehs_add_test(services_base_test
   SOURCES conversions_test.cpp timing_classifier_test.cpp latency_histogram_test.cpp
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
-          cpu_wakeup_latency_test.cpp cpu_affinity_test.cpp
+          cpu_wakeup_latency_test.cpp cpu_affinity_test.cpp writer_pairing_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
 
@@ -172,3 +172,14 @@ endif()
 add_test(NAME services_file_length
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/file_length_test.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(services_file_length PROPERTIES LABELS unit)
+# Issue 11, finding 1: an intruder writing on each loop topic of a lockstep
+# rig (domain 232; its tests share it, so serial).
+add_executable(services_loop_intruder_test loop_intruder_integration_test.cpp)
+target_include_directories(services_loop_intruder_test PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(services_loop_intruder_test PRIVATE ehs_rig_launcher GTest::gtest_main
+  ehs_warnings)
+gtest_discover_tests(services_loop_intruder_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration RUN_SERIAL TRUE)
+target_compile_definitions(services_loop_intruder_test PRIVATE ${EHS_RIG_TEST_DEFS}
+  INTRUDER_BIN="$<TARGET_FILE:security-intruder>")
+add_dependencies(services_loop_intruder_test ehs-rig ehs-sim security-intruder)

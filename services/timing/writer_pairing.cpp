@@ -1,0 +1,45 @@
+#include "services/timing/writer_pairing.h"
+
+#include <cstdio>
+#include <utility>
+
+namespace ehs::services {
+
+std::string participant_prefix_text(const WriterId& w) {
+  std::string s;
+  char byte[4];
+  for (std::size_t i = 0; i < 12; ++i) {
+    std::snprintf(byte, sizeof byte, i == 0 ? "%02x" : ".%02x", w[i]);
+    s += byte;
+  }
+  return s;
+}
+
+WriterPairing::WriterPairing(std::string topic, std::string producer)
+    : topic_(std::move(topic)), producer_(std::move(producer)) {}
+
+bool WriterPairing::admit(const SampleOrigin& from) {
+  if (!from.known) return true;
+  if (paired_ && *paired_ == from.writer) return true;
+  if (!paired_ && (producer_.empty() || from.participant == producer_)) {
+    paired_ = from.writer;
+    if (ever_paired_) ++repairings_;
+    ever_paired_ = true;
+    return true;
+  }
+  ++foreign_;
+  if (!last_foreign_ || *last_foreign_ != from.writer) {
+    last_foreign_ = from.writer;
+    foreign_text_ = "foreign writer on " + topic_ + " from participant " +
+                    participant_prefix_text(from.writer) +
+                    (from.participant.empty() ? std::string(" (unnamed)")
+                                              : " (" + from.participant + ")");
+  }
+  return false;
+}
+
+void WriterPairing::writer_gone(const WriterId& w) {
+  if (paired_ && *paired_ == w) paired_.reset();
+}
+
+}  // namespace ehs::services

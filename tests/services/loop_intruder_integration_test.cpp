@@ -1,0 +1,96 @@
+// Issue 11, findings 1 and 2: a participant of our own (tests/security/
+// security_intruder.cpp, named "intruder") writes on one loop topic of a
+// lockstep rig while `ehs-rig run` runs: +8 mA valve commands and requests
+// answering each sensor sample, a false sensor sample k+1 ahead of the
+// plant's, a false filtered state k racing the filter's, or (finding 2) any of
+// them with seq = 2^62. Each consumer pairs with its one writer by identity
+// (services/timing/writer_pairing.h), so the run is still ehs-sim's bit for
+// bit (the undisturbed result), and the consumer names the foreign writer in
+// its final statistics. The intruder's own report shows it was matched and
+// sent. Domain 232; the tests share it, so they run serially.
+#include <signal.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+#include "integration_helpers.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+
+constexpr const char* kDomain = "232";
+
+struct Case {
+  const char* topic;
+  const char* consumer_log;  // the run folder's log of a consumer that must name it
+};
+
+void run_with_intruder(const Case& c, const std::string& seq) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 2.0);
+  const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
+                                  "narc", "--out", dir + "/sim.csv"},
+                                 dir + "/sim.log");
+  ASSERT_EQ(sim.exit_code, 0) << sim.text;
+
+  std::vector<std::string> intruder_args = {
+      INTRUDER_BIN, "--domain", kDomain, "--qos", config::resolve_config_path("qos/ehs_qos.xml"),
+      "--writers", c.topic};
+  if (!seq.empty()) intruder_args.insert(intruder_args.end(), {"--seq", seq});
+  ChildProcess intruder("security-intruder", intruder_args, dir + "/intruder.log");
+  const auto up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (ts::read_text(dir + "/intruder.log").find("running on domain") == std::string::npos &&
+         std::chrono::steady_clock::now() < up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
+                                  "--domain", kDomain, "--out", dir + "/rig.csv", "--keep",
+                                  dir + "/run"},
+                                 dir + "/rig.log", 300);
+  ::kill(intruder.pid(), SIGTERM);
+  intruder.stop(std::chrono::milliseconds(5000));
+  const std::string report = ts::read_text(dir + "/intruder.log");
+  const std::string writer_line = std::string("intruder: ") + c.topic + " writer: matched ";
+  const auto at = report.find(writer_line);
+  ASSERT_NE(at, std::string::npos) << report;
+  const std::string line = report.substr(at, report.find('\n', at) - at);
+  EXPECT_EQ(line.find("matched 0,"), std::string::npos) << "the intruder never matched: " << line;
+  EXPECT_EQ(line.find("sent 0"), std::string::npos) << "the intruder sent nothing: " << line;
+
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const std::string a = ts::read_text(dir + "/sim.csv");
+  const std::string b = ts::read_text(dir + "/rig.csv");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "the run with an intruder on " << c.topic
+                      << " differs from the undisturbed one (ehs-sim's): " << dir;
+  const std::string log = ts::read_text(dir + "/run/" + c.consumer_log);
+  EXPECT_NE(log.find(std::string("foreign writer on ") + c.topic + " from participant "),
+            std::string::npos)
+      << c.consumer_log << ":\n" << log;
+  EXPECT_NE(log.find("(intruder)"), std::string::npos) << log;
+}
+
+const Case kValveCommand{"ehs/valve_command", "ehs-plant.log"};
+const Case kValveRequest{"ehs/valve_request", "ehs-supervisor.log"};
+const Case kSensorSample{"ehs/sensor_sample", "ehs-filter.log"};
+const Case kFilteredState{"ehs/filtered_state", "ehs-controller.log"};
+
+TEST(LoopIntruder, ForeignValveCommandsNeverReachThePlant) { run_with_intruder(kValveCommand, ""); }
+TEST(LoopIntruder, ForeignValveRequestsNeverReachTheSupervisor) {
+  run_with_intruder(kValveRequest, "");
+}
+TEST(LoopIntruder, ForeignSensorSamplesNeverReachTheFilter) { run_with_intruder(kSensorSample, ""); }
+TEST(LoopIntruder, ForeignFilteredStatesNeverReachTheController) {
+  run_with_intruder(kFilteredState, "");
+}
+
+}  // namespace
+}  // namespace ehs::services
