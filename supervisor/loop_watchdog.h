@@ -54,6 +54,10 @@ class LoopWatchdog {
   // "plant lost: no sensor sample for 12 ms of wall time after sample 1234", or empty.
   const std::string& plant_lost() const { return plant_lost_; }
   const std::string& filter_lost() const { return filter_lost_; }
+  // The filter has done its part for sample seq: its filtered state (or a
+  // later one) arrived, or the filter was never heard (nothing to judge by).
+  // A lockstep stall blames the controller only then.
+  bool filter_answered(std::uint64_t seq) const { return !filtered_seq_ || *filtered_seq_ >= seq; }
 
  private:
   struct Bound {

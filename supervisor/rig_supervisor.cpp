@@ -283,7 +283,8 @@ void RigSupervisor::poll(std::int64_t now_ns) {
   if (phase_ == RigPhase::kStopped) return;
   if (watchdog_.poll(now_ns)) loop_verdict(now_ns);
   if (timing_.lockstep && !answers_alone() && phase_ == RigPhase::kStarted && stepped_seq_ &&
-      pending() && now_ns - newest_->arrival_ns > timing_.stall_ns) {
+      pending() && watchdog_.filter_answered(newest_->stamp.seq) &&
+      now_ns - newest_->arrival_ns > timing_.stall_ns) {
     stalled_ = true;
     controller_lost("controller stalled: no valve request for the pending sample at " +
                         time_text(newest_->stamp.sample_time_s),
