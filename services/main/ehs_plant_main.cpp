@@ -87,6 +87,13 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   // period is integrated by PlantNode::tick, never burst).
   wait_for_sensor_readers(*sensor_out, c, t_activate);
   node.start(wall_clock_ns());
+  // The loop tick at which this loop first saw the node primed: real-time
+  // sample k is due primed_tick + k. Seen here, not asked of the node: the
+  // command that primes it arrives on a DDS thread, between two ticks, and a
+  // primed_tick left at 0 made the first tick owe every period of the
+  // start-up handshake (80-160 "overruns" and as many samples skipped at the
+  // start of every real-time run).
+  bool primed_seen = false;
   std::uint64_t primed_tick = 0;
   std::uint64_t first_sample = 0;
   auto loop_start = std::chrono::steady_clock::now();
@@ -96,9 +103,10 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   hooks.received_any = [&node] { return node.primed() || node.finished(); };
   hooks.finished = [&node] { return node.finished(); };
   hooks.poll = [&](std::int64_t now, std::uint64_t tick) {
-    if (!node.primed()) {
+    if (!primed_seen) {
       node.poll(now);
       if (!node.primed()) return;
+      primed_seen = true;
       primed_tick = tick;
       first_sample = node.current_sample();
       loop_start = std::chrono::steady_clock::now();
