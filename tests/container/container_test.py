@@ -307,7 +307,12 @@ class Rig:
         text, n = re.subn(r"(?m)^duration_s: .*$", "duration_s: %g" % duration_s, text)
         if n != 1:
             raise h.Failure("%s: no duration_s line to replace" % src)
-        text += "\nsupervisor { miss_policy { escalate_after_misses: %d } }\n" % MISSES_TO_FAULT
+        # Into the scenario's own supervisor block when it has one (a message
+        # field may appear only once in a text file).
+        policy = "miss_policy { escalate_after_misses: %d } " % MISSES_TO_FAULT
+        text, n = re.subn(r"(?m)^supervisor \{ ?", "supervisor { " + policy, text, count=1)
+        if n == 0:
+            text += "\nsupervisor { %s}\n" % policy
         out = os.path.join(os.path.abspath(args.log_dir), self.project)
         os.makedirs(out, exist_ok=True)
         os.chmod(out, 0o755)
