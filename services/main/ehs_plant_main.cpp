@@ -95,8 +95,6 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   // start of every real-time run).
   bool primed_seen = false;
   std::uint64_t primed_tick = 0;
-  std::uint64_t first_sample = 0;
-  auto loop_start = std::chrono::steady_clock::now();
   CutOffWatch no_cut_off(config::RigTiming(), kName);  // the plant runs the scenario to its end
   ServiceLoopHooks hooks;
   hooks.activated_ns = t_activate;
@@ -108,8 +106,6 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
       if (!node.primed()) return;
       primed_seen = true;
       primed_tick = tick;
-      first_sample = node.current_sample();
-      loop_start = std::chrono::steady_clock::now();
     } else if (s.lockstep) {
       node.poll(now);
     } else {
@@ -127,9 +123,11 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
                               ", writers of ehs/valve_command matched: " +
                               std::to_string(commands->matched_writers()) + ")";
   commands.reset();
-  if (end != LoopEnd::kStartupTimeout) {
-    log_rate(node.current_sample() - first_sample,
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count());
+  if (end != LoopEnd::kStartupTimeout && node.primed()) {
+    // From the command for sample 0 (lockstep steps on DDS threads, often
+    // before this loop sees the node primed), as floor_ring counts.
+    log_rate(node.current_sample(),
+             static_cast<double>(wall_clock_ns() - node.primed_ns()) * 1e-9);
   }
   const msg::TimingStats final_stats = node.stats(wall_clock_ns(), true);
   report.stats(final_stats);

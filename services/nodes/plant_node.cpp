@@ -88,6 +88,7 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
   if (settings_.lockstep || !primed_) {
     // Only the command answering the pending sample advances the plant.
     if (cmd.stamp().seq() != k_) return;
+    if (!primed_) primed_ns_ = now_ns;
     primed_ = true;
     if (!settings_.lockstep) {
       newest_ = cmd;  // real time: tick() applies it
@@ -153,6 +154,11 @@ void PlantNode::tick(std::uint64_t due_k, std::int64_t now_ns) {
     current_msg_ = to_msg(current_, now_ns);
     publish_current(now_ns);
   }
+}
+
+std::int64_t PlantNode::primed_ns() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return primed_ns_;
 }
 
 bool PlantNode::primed() const {

@@ -67,6 +67,7 @@ class PlantNode {
   void tick(std::uint64_t due_k, std::int64_t now_ns);
 
   bool primed() const;    // the command for sample 0 arrived
+  std::int64_t primed_ns() const;  // when it arrived (0 before)
   bool finished() const;  // every sample of the scenario was stepped
   std::uint64_t current_sample() const;
   // Rows in memory (the default; tests) or, once a sink is set, handed to it
@@ -89,6 +90,7 @@ class PlantNode {
   std::uint64_t k_ = 0;
   bool started_ = false;
   bool primed_ = false;
+  std::int64_t primed_ns_ = 0;
   bool finished_ = false;
   plant::SensorSample current_;      // sample k, drawn once (the noise sequence is part of the result)
   msg::SensorSample current_msg_;    // as published (re-sends repeat it)
