@@ -606,8 +606,8 @@ def test_nominal(args):
 
 def test_rogue_control(args):
     """The rogue of test_nominal against the same rig without credentials on
-    either side: matched, and the plant applies its +8 mA. So the secure run's
-    "never matched, no effect" can fail."""
+    either side: matched, it hears the loop and its commands reach the rig's
+    participants. So the secure run's "never matched" can fail."""
     h.require_engine()
     if not args.intruder:
         raise h.Skip("no --intruder (security-intruder is built with the security tests)")
@@ -629,8 +629,13 @@ def test_rogue_control(args):
               % (matched, sent, heard, len(rogue_u), len(plant), ROGUE_MA))
         if not matched or not sent or not heard:
             raise h.Failure("the rogue was not matched by the insecure rig: %s" % report)
-        if not rogue_u:
-            raise h.Failure("the insecure rig's plant never applied the rogue's %g mA" % ROGUE_MA)
+        # Matched, heard and heard from: what DDS-Security prevents. The plant
+        # itself no longer applies a stranger's commands (it pairs with the
+        # supervisor's writer, issue 11 finding 1), so its record shows no
+        # +8 mA here either; that is the second line of defence.
+        if rogue_u:
+            raise h.Failure("the insecure rig's plant applied the rogue's %g mA %d times "
+                            "(writer pairing should ignore it)" % (ROGUE_MA, len(rogue_u)))
 
 
 def sources_after(plant, k):

@@ -107,6 +107,10 @@ void kill_and_time(const char* clock, Victim victim) {
   ts::write_text(rig, rig_text);
   config::Scenario scen = config::load_scenario("condition1_nominal.pbtxt");
   scen.set_duration_s(600.0);
+  // The tight watchdog of a real-time host (10 T: FAULT within 20 ms); the
+  // default is 50 T, for hosts without real-time scheduling.
+  scen.mutable_supervisor()->mutable_loop_watchdog()->set_plant_lost_periods(10);
+  scen.mutable_supervisor()->mutable_loop_watchdog()->set_filter_lost_periods(10);
   if (real_time) {
     scen.mutable_supervisor()->mutable_miss_policy()->set_tolerated_misses(1'000'000);
     scen.mutable_supervisor()->mutable_miss_policy()->set_escalate_after_misses(1'000'001);

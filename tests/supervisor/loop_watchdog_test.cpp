@@ -214,8 +214,9 @@ struct Rig {
   std::uint64_t id = 0;
 };
 
-// The bound: real time 10 T; lockstep at least the stall bound (500 ms here).
-std::int64_t lost_bound(bool lockstep) { return lockstep ? 500 * kMs : 10 * kT; }
+// The bound with the default config: real time 50 T; lockstep at least the
+// stall bound (500 ms here).
+std::int64_t lost_bound(bool lockstep) { return lockstep ? 500 * kMs : 50 * kT; }
 
 TEST(RigSupervisorLoopWatchdog, DeadPlantLatchesPlantLostWithinTheBoundAndStartIsRefusedWithIt) {
   for (bool lockstep : {true, false}) {
@@ -272,7 +273,7 @@ TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
       r.now += kT;
     }
     ASSERT_EQ(r.rig.mode(), Mode::kFault);
-    EXPECT_LE(r.now - from, lost_bound(lockstep) + 10 * kMs);
+    EXPECT_LE(r.now - from, (lockstep ? 500 * kMs : 18 * kT) + 10 * kMs);
     const std::string reason = r.rig.fault_reason();
     EXPECT_EQ(reason.rfind("filter lost: no filtered state for", 0), 0u) << reason;
     EXPECT_EQ(reason.find("missing"), std::string::npos) << reason;
