@@ -309,7 +309,13 @@ class Rig:
             raise h.Failure("%s: no duration_s line to replace" % src)
         # Into the scenario's own supervisor block when it has one (a message
         # field may appear only once in a text file).
-        policy = "miss_policy { escalate_after_misses: %d } " % MISSES_TO_FAULT
+        # The loop watchdog at 1 s: the secure real-time container rig (UDP,
+        # no real-time scheduling) slips 20-51 ms now and then (measured
+        # 2026-12-17), and these tests are about the controller, not the
+        # plant or filter (the watchdog's own tests run on the host).
+        policy = ("miss_policy { escalate_after_misses: %d } "
+                  "loop_watchdog { plant_lost_periods: 1000 filter_lost_periods: 1000 } "
+                  % MISSES_TO_FAULT)
         text, n = re.subn(r"(?m)^supervisor \{ ?", "supervisor { " + policy, text, count=1)
         if n == 0:
             text += "\nsupervisor { %s}\n" % policy
