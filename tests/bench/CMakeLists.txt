@@ -4,3 +4,10 @@ if(TARGET rig_bench)
     $<TARGET_FILE:rig_bench>)
   set_tests_properties(rig_bench_cli PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+
+# bench/recording/recording_size.py (the recording size breakdown of
+# docs/benchmarks.md) against a real ehs-sim file, with the venv's official reader.
+add_test(NAME bench_recording_size
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_size_test.sh ${CMAKE_BINARY_DIR}/venv/bin/python3
+          $<TARGET_FILE:ehs-sim> ${EHS_CONFIG_DIR} ${PROJECT_SOURCE_DIR}/bench/recording/recording_size.py)
+set_tests_properties(bench_recording_size PROPERTIES LABELS unit TIMEOUT 300)
