@@ -46,3 +46,11 @@ add_test(NAME recording_official_readers_sim
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/official_readers_test.sh ${EHS_VENV_PYTHON}
           $<TARGET_FILE:ehs-report> sim $<TARGET_FILE:ehs-sim> ${EHS_CONFIG_DIR})
 set_tests_properties(recording_official_readers_sim PROPERTIES LABELS unit TIMEOUT 300)
+
+# The five Python lines of docs/recording.md, run as written with the official
+# packages, their output against ehs-report's CSV of the same recording.
+add_test(NAME recording_doc_python
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/doc_python_test.sh ${EHS_VENV_PYTHON}
+          $<TARGET_FILE:ehs-report> $<TARGET_FILE:ehs-sim> ${EHS_CONFIG_DIR}
+          ${PROJECT_SOURCE_DIR}/docs/recording.md)
+set_tests_properties(recording_doc_python PROPERTIES LABELS unit TIMEOUT 300)
