@@ -11,3 +11,10 @@ add_test(NAME bench_recording_size
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording_size_test.sh ${CMAKE_BINARY_DIR}/venv/bin/python3
           $<TARGET_FILE:ehs-sim> ${EHS_CONFIG_DIR} ${PROJECT_SOURCE_DIR}/bench/recording/recording_size.py)
 set_tests_properties(bench_recording_size PROPERTIES LABELS unit TIMEOUT 300)
+
+# bench/recording/recorder_run.sh (the recorder's CPU and RSS and the timed
+# ehs-report metrics of docs/benchmarks.md) through a 2 s lockstep rig, domain 222.
+add_test(NAME bench_recorder_run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recorder_run_test.sh ${CMAKE_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR}/bench/recording/recorder_run.sh 222)
+set_tests_properties(bench_recorder_run PROPERTIES LABELS integration TIMEOUT 300)
