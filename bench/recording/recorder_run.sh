@@ -9,8 +9,9 @@
 # condition1_nominal, with duration_s set to SECONDS) and beside it an
 # ehs-recorder started by hand under /usr/bin/time, so the figures are the
 # recorder's alone: CPU = (user + sys) / elapsed, RSS = maximum resident set.
-# Then ehs-report info and timing (what the recorder has against what the
-# services counted) and ehs-report metrics timed three times. Run it inside
+# Then ehs-report info and timing, recorder_drops.py (what the recorder has
+# of what was published, by the services' own counts) and ehs-report metrics
+# timed three times. Run it inside
 # /work/isolated (or any network namespace of its own) when other rigs run.
 set -eu
 build="$1"; out="$2"; seconds="$3"
@@ -42,6 +43,7 @@ awk -F': ' '/User time/ {u = $2} /System time/ {s = $2} /Elapsed/ {e = $2}
               u, s, w, 100 * (u + s) / w, r / 1024}' "$out/recorder.time"
 "$build/recording/report/ehs-report" info "$out/run.mcap"
 "$build/recording/report/ehs-report" timing "$out/run.mcap" | head -8
+"$build/venv/bin/python3" "$root/bench/recording/recorder_drops.py" "$out/run.mcap"
 ls -l "$out/run.mcap"
 for i in 1 2 3; do
   /usr/bin/time -f "ehs-report metrics: %e s wall, %U s user, %S s sys, max RSS %M kB" \

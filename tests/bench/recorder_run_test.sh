@@ -17,10 +17,12 @@ grep -Eq '^ehs-recorder: user [0-9.]+ s, sys [0-9.]+ s, elapsed [0-9.]+ s: [0-9.
   "$tmp/out.txt" || fail "no recorder CPU/RSS line"
 grep -q ', complete$' "$tmp/out.txt" || fail "the recording is not complete"
 for t in sensor_sample filtered_state valve_request valve_command; do
-  n=$(awk -v t="ehs/$t" '$1 == t {print $2}' "$tmp/out.txt")
+  n=$(awk -v t="ehs/$t" '$1 == t {print $2; exit}' "$tmp/out.txt")
   # Not all 2000: a starved recorder drops best-effort samples (docs/recording.md)
   [ "${n:-0}" -ge 1000 ] || fail "ehs/$t has ${n:-no} messages of 2000 samples"
 done
+[ "$(grep -c '^ehs/.* distinct samples; published [0-9]*.* missing -\?[0-9]*$' "$tmp/out.txt")" -eq 4 ] ||
+  fail "no published/missing line for each loop topic"
 [ "$(grep -c '^ehs-report metrics: [0-9.]* s wall' "$tmp/out.txt")" -eq 3 ] || fail "metrics not timed 3 times"
 grep -q 'M = .* mm, mu = ' "$tmp/out.txt" || fail "no metrics"
 echo "OK"
