@@ -20,6 +20,8 @@ add_library(ehs_rig_base STATIC
   timing/arrival_watchdog.cpp
   timing/topic_monitor.cpp
   timing/writer_pairing.cpp
+  pubsub/endpoint_matches.cpp
+  pubsub/handshake_watch.cpp
   app/rig_config.cpp
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)
@@ -67,6 +69,7 @@ add_library(ehs_rig_launcher STATIC
   launcher/child_process.cpp
   launcher/launcher_reports.cpp
   launcher/rig_processes.cpp
+  launcher/handshake_retry.cpp
   launcher/rig_runner.cpp
   launcher/run_guardian.cpp
   launcher/run_records.cpp

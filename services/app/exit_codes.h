@@ -9,5 +9,7 @@ inline constexpr int kExitConfig = 2;          // refused before joining the dom
 inline constexpr int kExitStartupTimeout = 3;  // an input never delivered a first sample
 inline constexpr int kExitMiddleware = 4;      // Fast DDS refused (participant, profile file)
 inline constexpr int kExitCutOff = 5;          // cut off the network: see CutOffWatch (cut_off.h)
+// 6 is ehs-rig's own: the run ended with a latched fault (kExitRunFaulted, rig_runner.h).
+inline constexpr int kExitHandshakeStalled = 7;  // a DDS-Security handshake never ended (handshake_watch.h)
 
 }  // namespace ehs::services

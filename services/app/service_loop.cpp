@@ -1,6 +1,7 @@
 #include "services/app/service_loop.h"
 
 #include <thread>
+#include <vector>
 
 #include "services/app/exit_codes.h"
 #include "services/app/log_line.h"
@@ -34,12 +35,22 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
   const std::int64_t stats_ns = to_ns(c.rig.timing().stats_period_s());
   std::int64_t next_stats = t_activate + stats_ns;
   LoopEnd end = LoopEnd::kStopped;
+  std::vector<std::string> stalled;
   run_until_stopped(period, o.duration_s, [&](std::int64_t now, std::uint64_t tick) {
     if (hooks.finished && hooks.finished()) {
       end = LoopEnd::kFinished;
       return false;
     }
     dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
+    if (now - t_activate <= c.settings.startup_ns && !hooks.received_any()) {
+      // Only while waiting for an input: a stranger named like a rig process
+      // must not end a loop that runs.
+      stalled = dds.stalled_handshakes(now);
+      if (!stalled.empty()) {
+        end = LoopEnd::kHandshakeStalled;
+        return false;
+      }
+    }
     if (now - t_activate > c.settings.startup_ns &&
         (!hooks.received_any() || !dds.qos_mismatches().unmatched_readers().empty())) {
       // No first sample, or an input whose writers all offer incompatible
@@ -58,6 +69,19 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
     }
     return true;
   });
+  if (end == LoopEnd::kHandshakeStalled) {
+    std::string who;
+    for (const std::string& n : stalled) who += (who.empty() ? "" : ", ") + n;
+    log_line(dds.name().c_str(),
+             "DDS-Security handshake with " + who + " not finished " +
+                 seconds_text(c.rig.security().handshake_timeout_s()) +
+                 " after discovery (Fast DDS 2.9.1, docs/security.md \"Known limits\")");
+  } else if (!hooks.received_any()) {
+    // Which endpoint never paired (or paired and stayed silent), while every
+    // endpoint still exists: at the start-up timeout, or stopped by ehs-rig
+    // because another service timed out first.
+    log_line(dds.name().c_str(), "no input received; DDS endpoints: " + dds.discovery_summary());
+  }
   return end;
 }
 
@@ -65,6 +89,10 @@ int finish_service(const char* service, ServiceReporter& report, LoopEnd end,
                    const std::string& inputs, const ServiceConfig& c,
                    const msg::TimingStats& final_stats, const CutOffWatch& cut_off,
                    const std::string& detail, const std::string& waiting) {
+  if (end == LoopEnd::kHandshakeStalled) {
+    report.state(msg::LIFECYCLE_FAILED, "a DDS-Security handshake never finished");
+    return kExitHandshakeStalled;
+  }
   if (end == LoopEnd::kStartupTimeout) {
     std::string what = "no " + inputs + " within " +
                        seconds_text(c.rig.timing().startup_timeout_s()) + waiting;

@@ -26,7 +26,9 @@ namespace ehs::services {
 bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
                        const std::function<bool(std::int64_t now_ns, std::uint64_t tick)>& body);
 
-enum class LoopEnd { kStopped, kFinished, kStartupTimeout, kCutOff };
+// kHandshakeStalled: under DDS-Security, during the start-up window, a rig
+// process's handshake with this one never ended (handshake_watch.h).
+enum class LoopEnd { kStopped, kFinished, kStartupTimeout, kCutOff, kHandshakeStalled };
 
 struct ServiceLoopHooks {
   // True once every input delivered its first sample.

@@ -15,6 +15,7 @@
 #include <google/protobuf/text_format.h>
 
 #include "services/app/trace_files.h"
+#include "services/launcher/handshake_retry.h"
 #include "services/launcher/launcher_reports.h"
 #include "services/launcher/rig_processes.h"
 #include "services/launcher/run_records.h"
@@ -89,6 +90,10 @@ void await(const RigRunRequest& req, RigProcesses& procs, const std::function<bo
     std::string why;
     if (ChildProcess* c = procs.first_ended()) {
       why = c->name() + " " + c->describe() + " before the run started" + procs.log_tail(c->name());
+      if (handshake_stalled(*c)) {
+        procs.stop_all(kStopGrace);
+        throw HandshakeStalled(why);
+      }
     } else if (std::chrono::steady_clock::now() > ready_by) {
       why = not_ready + procs.log_tail(kRecorder);
     } else {
@@ -153,6 +158,11 @@ void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
   const auto deadline = t_start + std::chrono::duration<double>(timeout_s);
   bool all_active = false;
   while (!plant.poll()) {
+    if (ChildProcess* c = procs.first_ended(&plant); c != nullptr && handshake_stalled(*c)) {
+      const std::string why = c->name() + " " + c->describe() + procs.log_tail(c->name());
+      procs.stop_all(kStopGrace);
+      throw HandshakeStalled(why);
+    }
     if (ChildProcess* c = procs.first_ended(&plant)) {
       fail(req, procs, reports,
            c->name() + " (pid " + std::to_string(c->pid()) + ") " + c->describe() +
@@ -177,6 +187,11 @@ void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
            plant);
     }
     std::this_thread::sleep_for(kMonitorPoll);
+  }
+  if (handshake_stalled(plant)) {
+    const std::string why = plant.name() + " " + plant.describe() + procs.log_tail(plant.name());
+    procs.stop_all(kStopGrace);
+    throw HandshakeStalled(why);
   }
   if (!plant.exited_ok()) {
     fail(req, procs, reports,
@@ -228,19 +243,8 @@ RigRunResult collect_result(const RigRunRequest& req, const RunFiles& f,
   return result;
 }
 
-}  // namespace
-
-std::string own_directory() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return ".";
-  std::string path(buf, static_cast<std::size_t>(n));
-  const auto slash = path.rfind('/');
-  return slash == std::string::npos ? "." : path.substr(0, slash);
-}
-
-RigRunResult run_rig(const RigRunRequest& req) {
-  const auto t_start = std::chrono::steady_clock::now();
+// One start of the whole rig, from an empty run folder to the result.
+RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::time_point t_start) {
   const RunFiles files = prepare_run_folder(req);
   // The launcher listens to the state topics: progress and final timing reports.
   DdsParticipant dds(req.rig, req.qos_file, topics::kServiceLauncher);
@@ -261,6 +265,24 @@ RigRunResult run_rig(const RigRunRequest& req) {
   run_to_the_end(req, procs, reports, plant, t_start);
   stop_services(procs, plant);
   return collect_result(req, files, reports, t_start);
+}
+
+}  // namespace
+
+std::string own_directory() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string path(buf, static_cast<std::size_t>(n));
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+RigRunResult run_rig(const RigRunRequest& req) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::uint32_t attempts =
+      req.rig.security().enabled() ? req.rig.security().start_attempts() : 1;
+  return retry_stalled_handshakes(attempts, [&] { return run_rig_once(req, t_start); });
 }
 
 }  // namespace ehs::services

@@ -2,13 +2,16 @@
 
 #include <cstdio>
 #include <mutex>
+#include <set>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "services/app/rig_config.h"
 #include "services/pubsub/security_settings.h"
+#include "services/topics/topic_names.h"
 
 namespace ehs::services {
 namespace {
@@ -97,6 +100,24 @@ DdsParticipant::~DdsParticipant() {
   // Handles (writers, readers) are deleted by their owners first.
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::string DdsParticipant::discovery_summary() const {
+  std::string out = matches_.describe();
+  if (rig_.security().enabled()) {
+    const std::string missing = names_.unauthenticated();
+    out += "; discovered but not authenticated: " + (missing.empty() ? "none" : missing);
+  }
+  return out;
+}
+
+std::vector<std::string> DdsParticipant::stalled_handshakes(std::int64_t now_ns) const {
+  if (!rig_.security().enabled()) return {};
+  static const std::set<std::string> kRigProcesses = {
+      topics::kServicePlant,      topics::kServiceFilter,   topics::kServiceController,
+      topics::kServiceSupervisor, topics::kServiceRecorder, topics::kServiceLauncher};
+  return names_.stalled_handshakes(now_ns, to_ns(rig_.security().handshake_timeout_s()),
+                                   kRigProcesses);
 }
 
 void DdsParticipant::assert_liveliness() { participant_->assert_liveliness(); }

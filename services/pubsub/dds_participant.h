@@ -16,6 +16,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -31,6 +32,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "idl/ehs_rig.pb.h"
+#include "services/pubsub/endpoint_matches.h"
 #include "services/pubsub/participant_names.h"
 #include "services/pubsub/publisher.h"
 #include "services/pubsub/qos_mismatch.h"
@@ -85,6 +87,16 @@ class DdsParticipant {
   // What Fast DDS refused to match for incompatible QoS (each event is also
   // logged on stderr by topic and policy name).
   const QosMismatches& qos_mismatches() const { return mismatches_; }
+  // Every writer's and reader's current matched count (endpoint_matches.h).
+  const EndpointMatches& endpoint_matches() const { return matches_; }
+  // What a start that never delivered should say: every endpoint's matched
+  // count and, under DDS-Security, the participants that never authenticated.
+  std::string discovery_summary() const;
+  // Under DDS-Security: the rig's own processes (topic_names.h) discovered
+  // at least handshake_timeout_s ago whose handshake with this participant
+  // never ended (handshake_watch.h); empty without security.
+  std::vector<std::string> stalled_handshakes(std::int64_t now_ns) const;
+  const std::string& name() const { return name_; }
 
  private:
   template <class T>
@@ -103,6 +115,7 @@ class DdsParticipant {
   config::RigConfig rig_;
   std::string name_;
   QosMismatches mismatches_;
+  EndpointMatches matches_;
   ParticipantNames names_;  // the participant's listener: outlives it
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
@@ -119,9 +132,10 @@ class DdsParticipant::Writer final : public Publisher<T>,
  public:
   Writer(eprosima::fastdds::dds::Publisher* pub, eprosima::fastdds::dds::Topic* topic,
          const eprosima::fastdds::dds::DataWriterQos& qos, QosMismatches* mismatches,
-         std::string participant)
-      : pub_(pub), topic_(topic->get_name()), mismatches_(mismatches),
+         EndpointMatches* matches, std::string participant)
+      : pub_(pub), topic_(topic->get_name()), mismatches_(mismatches), matches_(matches),
         participant_(std::move(participant)) {
+    matches_->matched(EndpointMatches::Side::kWriter, topic_, 0);
     writer_ = pub_->create_datawriter(topic, qos, this);
     if (writer_ == nullptr) {
       throw DdsError("cannot create the writer of " + topic->get_name());
@@ -142,6 +156,7 @@ class DdsParticipant::Writer final : public Publisher<T>,
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
+    matches_->matched(EndpointMatches::Side::kWriter, topic_, s.current_count);
   }
   void on_offered_incompatible_qos(
       eprosima::fastdds::dds::DataWriter*,
@@ -155,6 +170,7 @@ class DdsParticipant::Writer final : public Publisher<T>,
   eprosima::fastdds::dds::Publisher* pub_;
   std::string topic_;
   QosMismatches* mismatches_;
+  EndpointMatches* matches_;
   std::string participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
@@ -166,11 +182,12 @@ class DdsParticipant::Reader final : public Subscription,
  public:
   Reader(eprosima::fastdds::dds::Subscriber* sub, eprosima::fastdds::dds::Topic* topic,
          const eprosima::fastdds::dds::DataReaderQos& qos, SourcedHandler<T> handler,
-         ReaderEvents events, QosMismatches* mismatches, std::string participant,
-         const ParticipantNames* names)
+         ReaderEvents events, QosMismatches* mismatches, EndpointMatches* matches,
+         std::string participant, const ParticipantNames* names)
       : sub_(sub), handler_(std::move(handler)), events_(std::move(events)),
-        topic_(topic->get_name()), mismatches_(mismatches), participant_(std::move(participant)),
-        names_(names) {
+        topic_(topic->get_name()), mismatches_(mismatches), matches_(matches),
+        participant_(std::move(participant)), names_(names) {
+    matches_->matched(EndpointMatches::Side::kReader, topic_, 0);
     reader_ = sub_->create_datareader(topic, qos, this);
     if (reader_ == nullptr) {
       throw DdsError("cannot create the reader of " + topic->get_name());
@@ -213,6 +230,7 @@ class DdsParticipant::Reader final : public Subscription,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
     mismatches_->reader_matched(topic_, s.current_count);
+    matches_->matched(EndpointMatches::Side::kReader, topic_, s.current_count);
     if (events_.on_writer_gone && s.current_count_change < 0) {
       events_.on_writer_gone(ParticipantNames::id_of(s.last_publication_handle), wall_clock_ns());
     }
@@ -233,6 +251,7 @@ class DdsParticipant::Reader final : public Subscription,
   ReaderEvents events_;
   std::string topic_;
   QosMismatches* mismatches_;
+  EndpointMatches* matches_;
   std::string participant_;
   const ParticipantNames* names_;
   std::atomic<int> matched_{0};
@@ -242,7 +261,8 @@ template <class T>
 std::unique_ptr<Publisher<T>> DdsParticipant::publisher(const std::string& name, TopicKind kind) {
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-  return std::make_unique<Writer<T>>(publisher_, t, writer_qos(kind), &mismatches_, name_);
+  return std::make_unique<Writer<T>>(publisher_, t, writer_qos(kind), &mismatches_, &matches_,
+                                     name_);
 }
 
 template <class T>
@@ -265,7 +285,8 @@ std::unique_ptr<Subscription> DdsParticipant::subscribe_from(const std::string& 
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
   return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind), std::move(handler),
-                                     std::move(events), &mismatches_, name_, &names_);
+                                     std::move(events), &mismatches_, &matches_, name_,
+                                     &names_);
 }
 
 }  // namespace ehs::services

@@ -257,6 +257,62 @@ TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
   }
 }
 
+// Fast DDS 2.9.1 can leave the handshake of one pair of participants
+// unfinished for ever (docs/security.md, "Known limits"); a service still
+// waiting for an input that sees it exits with code 7, and ehs-rig starts
+// the rig again (retry_stalled_handshakes, unit-tested in rig_runner_test).
+// A participant with the rig's identity CA and permissions signed by another
+// CA never finishes its handshake either (Fast DDS refuses the permissions
+// without an "unauthorized" event), so it stands in for the race; the plant
+// waits for a third sensor reader (min_sensor_readers), so the services are
+// still waiting when the handshake is due. Named like a rig process, it ends
+// every start with code 7; named otherwise (the control), the watch ignores
+// it and the run ends only at the start-up timeout (code 3).
+// Whether a line "... DDS-Security handshake with A, B not finished ..." of
+// the text names `peer`.
+bool named_as_stalled(const std::string& text, const std::string& peer) {
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto at = line.find("DDS-Security handshake with ");
+    const auto end = line.find(" not finished", at);
+    if (at != std::string::npos && end != std::string::npos &&
+        line.substr(at, end - at).find(peer) != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST_F(SecureRig, AStalledHandshakeWithARigProcessStartsTheRigAgain) {
+  const ts::ScopedDir tmp;
+  const int domain = 190;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  const std::string rig = tmp.path + "/rig.pbtxt";
+  ts::write_text(rig,
+                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
+                 "timing { startup_timeout_s: 10 min_sensor_readers: 3 }\n"
+                 "security { handshake_timeout_s: 2.5 start_attempts: 2 }\n");
+  for (const char* name : {"ehs-recorder", "security-intruder"}) {
+    const bool rig_process = std::string(name) == "ehs-recorder";
+    std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
+    args.insert(args.end(), {"--name", name});
+    Intruder peer(name, domain, args, tmp.path);
+    peer.wait_running();
+    const ts::Output o = rig_run(tmp.path, scenario, domain, {"--keystore", rig_ks(), "--rig", rig});
+    EXPECT_NE(o.exit_code, 0) << o.text;
+    EXPECT_EQ(named_as_stalled(o.text, name), rig_process) << o.text;
+    if (rig_process) {
+      EXPECT_NE(o.text.find("starting the services again with fresh participants (start 2 of 2"),
+                std::string::npos) << o.text;
+      EXPECT_NE(o.text.find("never finished in 2 start(s)"), std::string::npos) << o.text;
+    } else {
+      // (A real Fast DDS stall between two services may restart the rig
+      // here too; the last start ends at the start-up timeout.)
+      EXPECT_NE(o.text.find("exited with status 3"), std::string::npos) << o.text;
+    }
+  }
+}
+
 // Test 5: bad material is refused before joining, with the file and the reason.
 TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
   const ts::ScopedDir tmp;

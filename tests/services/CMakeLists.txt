@@ -8,6 +8,7 @@ ehs_add_test(services_base_test
   SOURCES conversions_test.cpp timing_classifier_test.cpp latency_histogram_test.cpp
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
           cpu_wakeup_latency_test.cpp cpu_affinity_test.cpp writer_pairing_test.cpp
+          endpoint_matches_test.cpp handshake_watch_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
 

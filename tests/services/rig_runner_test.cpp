@@ -1,5 +1,6 @@
 // ehs-rig's join of the plant's and the controller's run records into
 // ehs-sim's per-sample record (services/launcher/run_records.h).
+#include "services/launcher/handshake_retry.h"
 #include "services/launcher/run_records.h"
 
 #include <gtest/gtest.h>
@@ -33,6 +34,56 @@ TEST(RunRecords, EveryPlantSampleOnceWithTheControllersRowOrTheScenariosReferenc
   const control::ReferenceGenerator reference(s.reference());
   EXPECT_EQ(joined[1].reference.xd, reference.at(plant[1].t).xd);
   EXPECT_EQ(joined[1].control.u_ma, 0.0);
+}
+
+}  // namespace
+}  // namespace ehs::services
+
+namespace ehs::services {
+namespace {
+
+RigRunResult result_with_wall_time(double s) {
+  RigRunResult r;
+  r.wall_time_s = s;
+  return r;
+}
+
+TEST(RetryStalledHandshakes, AStalledStartIsStartedAgainAndTheNextResultReturned) {
+  int starts = 0;
+  const RigRunResult r = retry_stalled_handshakes(3, [&] {
+    if (++starts == 1) throw HandshakeStalled("ehs-filter exited with status 6");
+    return result_with_wall_time(4.5);
+  });
+  EXPECT_EQ(starts, 2);
+  EXPECT_EQ(r.wall_time_s, 4.5);
+}
+
+TEST(RetryStalledHandshakes, TheLastStalledStartFailsTheRunNamingTheNumberOfStarts) {
+  int starts = 0;
+  try {
+    retry_stalled_handshakes(2, [&]() -> RigRunResult {
+      ++starts;
+      throw HandshakeStalled("ehs-plant exited with status 6");
+    });
+    FAIL() << "no RigFailure";
+  } catch (const HandshakeStalled&) {
+    FAIL() << "the last stall must come back as a plain RigFailure";
+  } catch (const RigFailure& e) {
+    EXPECT_EQ(starts, 2);
+    EXPECT_NE(std::string(e.what()).find("ehs-plant exited with status 6"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("never finished in 2 start(s)"), std::string::npos);
+  }
+}
+
+TEST(RetryStalledHandshakes, AnyOtherFailureIsNotRetried) {
+  int starts = 0;
+  EXPECT_THROW(retry_stalled_handshakes(3,
+                                        [&]() -> RigRunResult {
+                                          ++starts;
+                                          throw RigFailure("ehs-plant exited with status 3");
+                                        }),
+               RigFailure);
+  EXPECT_EQ(starts, 1);
 }
 
 }  // namespace
