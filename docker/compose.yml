@@ -45,10 +45,10 @@
 # that crashed, timed out waiting for its peers (exit 3) or was cut off the
 # network (exit 5: every loop input and output unmatched for the rig file's
 # exit_when_cut_off_s, so a fresh DDS participant replaces one that `docker
-# network connect` would never get rediscovered), never one that finished or
-# was stopped; and one whose DDS-Security handshake with another rig process
-# never finished during its start-up (exit 7, a Fast DDS 2.9.1 race: a fresh
-# participant handshakes again; docs/security.md, "Known limits"). A
+# network connect` would never get rediscovered) or whose DDS-Security
+# handshake with another rig process never finished during its start-up
+# (exit 7, a Fast DDS 2.9.1 race: a fresh participant handshakes again;
+# docs/security.md, "Known limits"); never one that finished or was stopped. A
 # supervisor brought back into the running loop starts in
 # STANDBY ("joined a running loop"), valve null, until `ehsctl arm` and
 # `ehsctl start`.
