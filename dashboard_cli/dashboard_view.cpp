@@ -85,6 +85,7 @@ std::string stats_json(const msg::TimingStats& s) {
          ",\"liveliness_lost\":" + u64(s.liveliness_lost()) + ",\"overruns\":" + u64(s.overruns()) +
          ",\"foreign\":" + u64(s.foreign()) +
          ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) +
+         ",\"out_of_sequence\":" + u64(s.out_of_sequence()) +
          ",\"latency_p50_us\":" + num(s.latency_p50_us()) +
          ",\"latency_p99_us\":" + num(s.latency_p99_us()) +
          ",\"latency_p999_us\":" + num(s.latency_p999_us()) +
@@ -142,13 +143,20 @@ std::string estimates_text(const msg::ValveRequest& r, const config::ControllerC
   return out + "\n  dhat " + fmt("%+.4g", r.dhat()) + " m/s^2\n";
 }
 
-// One line per input topic that heard a writer other than its paired one.
+// One line per input topic that heard a writer other than its paired one,
+// and one per topic whose paired writer sent samples out of sequence.
 std::string foreign_lines(const Snapshot& snap) {
   std::string out;
   for (const auto& [key, s] : snap.stats) {
-    if (s.foreign() == 0) continue;
-    out += "  " + s.foreign_writer().to_string() + ": " + u64(s.foreign()) +
-           " samples ignored by " + s.service().to_string() + "\n";
+    if (s.foreign() > 0) {
+      out += "  " + s.foreign_writer().to_string() + ": " + u64(s.foreign()) +
+             " samples ignored by " + s.service().to_string() + "\n";
+    }
+    if (s.out_of_sequence() > 0) {
+      out += "  out of sequence on " + s.topic().to_string() + ": " + u64(s.out_of_sequence()) +
+             " samples rejected by " + s.service().to_string() +
+             " (a jump beyond the window or a stamp far from the plant time)\n";
+    }
   }
   return out;
 }
@@ -260,6 +268,11 @@ std::string status_text(const msg::SupervisorStatus& s) {
     out += "foreign:     " + u64(s.foreign_samples()) + " samples ignored, " +
            s.foreign_writer().to_string() + "\n";
   }
+  if (s.out_of_sequence() > 0) {
+    out += "sequence:    " + u64(s.out_of_sequence()) +
+           " samples out of sequence rejected (a jump beyond the window or a stamp far from the "
+           "plant time)\n";
+  }
   return out;
 }
 
@@ -287,7 +300,8 @@ std::string status_json(const msg::SupervisorStatus& s) {
          ",\"commands_rejected\":" + u64(s.commands_rejected()) +
          ",\"faults_latched\":" + u64(s.faults_latched()) +
          ",\"foreign_samples\":" + u64(s.foreign_samples()) +
-         ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) + "}";
+         ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) +
+         ",\"out_of_sequence\":" + u64(s.out_of_sequence()) + "}";
 }
 
 std::string watch_text(const Snapshot& snap, const ErrorTrend& trend, bool ansi,

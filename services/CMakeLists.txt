@@ -22,6 +22,7 @@ add_library(ehs_rig_base STATIC
   timing/writer_pairing.cpp
   pubsub/endpoint_matches.cpp
   pubsub/handshake_watch.cpp
+  timing/sequence_guard.cpp
   app/rig_config.cpp
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)

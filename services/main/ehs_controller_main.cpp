@@ -4,10 +4,12 @@
 //   ehs-controller --scenario FILE --controller narc [--gains stable] [--rig FILE]
 //                  [--domain N] [--trace-out FILE]
 //                  [--inject-nan-at-s T | --inject-u-ma-at-s T U]   (tests only)
+//                  [--inject-seq-at-s T SEQ]                          (tests only)
 //
 // Follows the supervisor's accepted law switches (ehs/supervisor_status).
 // The --inject-* flags are fault injection for the supervisor's tests: from
-// plant time T every request carries NaN (or U mA) instead of the law's output.
+// plant time T every request carries NaN (or U mA) instead of the law's output;
+// --inject-seq-at-s: the first request from plant time T carries seq SEQ once.
 
 #include <chrono>
 #include <cmath>
@@ -15,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "services/app/log_line.h"
@@ -39,9 +42,14 @@ struct Injection {
   double at_s = 0;
   double u_ma = 0;
 };
+struct SeqInjection {
+  double at_s = 0;
+  std::uint64_t seq = 0;
+};
 
 int run_controller(const ServiceOptions& o, const ServiceConfig& c,
-                   const std::optional<Injection>& injection) {
+                   const std::optional<Injection>& injection,
+                   const std::optional<SeqInjection>& seq_injection) {
   DdsParticipant dds(c.rig, c.qos_file, kName);
   raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
   ServiceReporter report(dds, kName, o.health_file);
@@ -58,6 +66,12 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c,
     node.inject_request_fault(injection->at_s, injection->u_ma);
     log_line(kName, "TEST FAULT INJECTION: requests carry " + std::to_string(injection->u_ma) +
                         " mA from t=" + std::to_string(injection->at_s) + " s");
+  }
+  if (seq_injection) {
+    node.inject_seq_fault(seq_injection->at_s, seq_injection->seq);
+    log_line(kName, "TEST FAULT INJECTION: one request carries seq " +
+                        std::to_string(seq_injection->seq) + " at t=" +
+                        std::to_string(seq_injection->at_s) + " s");
   }
   auto status = dds.subscribe<msg::SupervisorStatus>(
       topics::kSupervisorStatus, TopicKind::kState,
@@ -100,6 +114,8 @@ int main(int argc, char** argv) {
   namespace svc = ehs::services;
   double nan_at_s = 0;
   std::vector<double> u_at;  // T, U
+  std::pair<double, std::uint64_t> seq_at{0, 0};  // T, SEQ
+  CLI::Option* seq = nullptr;
   CLI::Option* nan = nullptr;
   svc::ServiceProgram p;
   p.name = svc::topics::kServiceController;
@@ -112,12 +128,16 @@ int main(int argc, char** argv) {
                                  "Tests only: from plant time T every request carries U mA")
                       ->expected(2);
     nan->excludes(value);
+    seq = app.add_option("--inject-seq-at-s", seq_at,
+                         "Tests only: the first request from plant time T carries seq SEQ once");
   };
   p.run = [&](const svc::ServiceOptions& o, const svc::ServiceConfig& c) {
     std::optional<svc::Injection> injection;
     if (nan->count() > 0) injection = svc::Injection{nan_at_s, std::numeric_limits<double>::quiet_NaN()};
     if (u_at.size() == 2) injection = svc::Injection{u_at[0], u_at[1]};
-    return svc::run_controller(o, c, injection);
+    std::optional<svc::SeqInjection> seq_injection;
+    if (seq->count() > 0) seq_injection = svc::SeqInjection{seq_at.first, seq_at.second};
+    return svc::run_controller(o, c, injection, seq_injection);
   };
   return svc::service_main(p, argc, argv);
 }

@@ -125,7 +125,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   report.stats(rs);
   const msg::TimingStats ss = node.sensor_stats(now, true);
   report.stats(ss);
-  if (ss.foreign() > 0) log_line(kName, describe(ss));  // the request stats are logged below
+  if (ss.foreign() > 0 || ss.out_of_sequence() > 0) log_line(kName, describe(ss));  // the request stats are logged below
   return finish_service(kName, report, end, "ehs/sensor_sample or ehs/valve_request", c, rs,
                         cut_off, node.fault_reason());
 }

@@ -17,7 +17,7 @@ ControllerNode::ControllerNode(const config::Scenario& scenario, const LoopSetti
       schedule_(control::law_schedule(scenario)),
       reference_(scenario.reference()),
       monitor_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns,
-               topics::kServiceFilter) {}
+               topics::kServiceFilter, settings.sequence) {}
 
 void ControllerNode::on_filtered(const msg::FilteredState& m, std::int64_t now_ns) {
   on_filtered(m, SampleOrigin{}, now_ns);
@@ -50,7 +50,14 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
   last_u_ma_ = u.u_ma;
   if (inject_at_s_ && f.t >= *inject_at_s_) u.u_ma = inject_u_ma_;
   last_ = to_msg(u, r, to_msg(law_.active()), answer_stamp(m.stamp(), now_ns));
-  out_.publish(*last_);
+  if (inject_seq_at_s_ && f.t >= *inject_seq_at_s_) {
+    inject_seq_at_s_.reset();  // once
+    msg::ValveRequest wild = *last_;
+    wild.stamp().seq(inject_seq_);
+    out_.publish(wild);
+  } else {
+    out_.publish(*last_);
+  }
   if (trace_sink_) {
     trace_sink_({f.seq, f, r, u});
   } else if (keep_trace_) {
@@ -90,6 +97,12 @@ void ControllerNode::inject_request_fault(double t_s, double u_ma) {
   std::lock_guard<std::mutex> lock(mu_);
   inject_at_s_ = t_s;
   inject_u_ma_ = u_ma;
+}
+
+void ControllerNode::inject_seq_fault(double t_s, std::uint64_t seq) {
+  std::lock_guard<std::mutex> lock(mu_);
+  inject_seq_at_s_ = t_s;
+  inject_seq_ = seq;
 }
 
 std::string ControllerNode::active_law() const {

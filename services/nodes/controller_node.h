@@ -65,6 +65,11 @@ class ControllerNode {
   // --inject-u-ma-at-s): from plant time t_s on, every request carries u_ma
   // (NaN or a value out of range), so the supervisor's rejection is testable.
   void inject_request_fault(double t_s, double u_ma);
+  // Test-only (ehs-controller --inject-seq-at-s T SEQ): the first request at
+  // or after plant time t_s goes out once stamped with seq instead of its
+  // sample's (a producer's wild sequence number, issue 11, finding 2); a
+  // repeat of that sample is answered with the true stamp.
+  void inject_seq_fault(double t_s, std::uint64_t seq);
   std::string active_law() const;
 
   bool received_any() const;
@@ -88,6 +93,8 @@ class ControllerNode {
   double last_u_ma_ = 0.0;
   std::optional<double> inject_at_s_;
   double inject_u_ma_ = 0.0;
+  std::optional<double> inject_seq_at_s_;
+  std::uint64_t inject_seq_ = 0;
   control::ReferenceGenerator reference_;
   mutable std::mutex mu_;
   std::optional<msg::ValveRequest> last_;

@@ -11,7 +11,7 @@ FilterNode::FilterNode(const config::Scenario& scenario, const LoopSettings& set
     : out_(out),
       filter_(scenario.filter(), settings.sample_time_s),
       monitor_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns,
-               topics::kServicePlant) {}
+               topics::kServicePlant, settings.sequence) {}
 
 void FilterNode::on_sensor(const msg::SensorSample& m, std::int64_t now_ns) {
   on_sensor(m, SampleOrigin{}, now_ns);

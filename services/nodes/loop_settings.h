@@ -6,6 +6,7 @@
 
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_rig.pb.h"
+#include "services/timing/sequence_guard.h"
 #include "services/timing/timing_classifier.h"
 
 namespace ehs::services {
@@ -22,6 +23,7 @@ struct LoopSettings {
   std::int64_t startup_ns = 0;
   std::uint32_t max_missed_requests = 0;
   std::uint32_t max_held_commands = 0;
+  SequenceWindow sequence;        // every loop input's paired-writer sequence sanity
 };
 
 LoopSettings make_loop_settings(const config::Scenario& scenario, const config::RigConfig& rig);

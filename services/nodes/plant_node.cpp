@@ -12,7 +12,7 @@ PlantNode::PlantNode(const config::Scenario& scenario, const LoopSettings& setti
       plant_(scenario.plant(), scenario.load()),
       sensors_(scenario.sensor()),
       monitor_(topics::kValveCommand, settings.thresholds, settings.watchdog_ns,
-               topics::kServiceSupervisor) {
+               topics::kServiceSupervisor, settings.sequence) {
   // No reserve for the whole run: ehs-plant streams its rows (a long
   // duration_s must not ask for its whole trace's memory up front).
 }
@@ -81,6 +81,7 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
   if (!started_ || finished_) return;
   if (!monitor_.admit(from)) return;  // a foreign writer: counted, never applied
   const Arrival a = monitor_.on_sample(cmd.stamp(), now_ns);
+  if (a == Arrival::kOutOfSequence) return;  // counted; never applied, never the newest
   if (!is_finite(cmd)) {
     monitor_.on_rejected();  // treated as missing
     return;

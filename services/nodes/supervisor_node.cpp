@@ -50,10 +50,11 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
                                          settings.steps},
            start, default_law(scenario), *this),
       requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns,
-                topics::kServiceController),
+                topics::kServiceController, settings.sequence),
       sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns,
-               topics::kServicePlant),
-      filtered_(topics::kFilteredState, topics::kServiceFilter) {
+               topics::kServicePlant, settings.sequence),
+      filtered_(topics::kFilteredState, topics::kServiceFilter),
+      filtered_sequence_(settings.sequence) {
   std::vector<supervisor::RigScheduledSwitch> schedule;
   for (const control::ScheduledSwitch& sw : control::law_schedule(scenario)) {
     schedule.push_back({sw.k, std::string(control::law_name(sw.law)), sw.keep_estimates});
@@ -110,6 +111,8 @@ void SupervisorNode::status_changed(std::int64_t now_ns) {
   s.commands_accepted(n.commands_accepted);
   s.commands_rejected(n.commands_rejected);
   s.faults_latched(n.faults_latched);
+  s.out_of_sequence(requests_.sequence().rejected() + sensors_.sequence().rejected() +
+                    filtered_sequence_.rejected());
   s.foreign_samples(requests_.pairing().foreign_samples() +
                     sensors_.pairing().foreign_samples() + filtered_.foreign_samples());
   const WriterPairing* inputs[] = {&requests_.pairing(), &sensors_.pairing(), &filtered_};
@@ -169,6 +172,7 @@ void SupervisorNode::on_request(const msg::ValveRequest& m, const SampleOrigin& 
     requests_.on_rejected();  // and counted by the supervisor (non-finite), which treats it as missing
   } else {
     const Arrival a = requests_.on_sample(m.stamp(), now_ns);
+    if (a == Arrival::kOutOfSequence) return;  // counted; as if it never came (a miss)
     r.repeat = a == Arrival::kDuplicate;
     // A repeat not answered yet (the first one came too late) is judged afresh.
     const Arrival verdict =
@@ -187,7 +191,7 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& f
     return;
   }
   const Arrival a = sensors_.on_sample(m.stamp(), now_ns);
-  if (a == Arrival::kStale) return;
+  if (a == Arrival::kStale || a == Arrival::kOutOfSequence) return;
   rig_.on_sensor(supervisor::SensorArrival{from_msg(m.stamp()), services::from_msg(m),
                                            a == Arrival::kDuplicate},
                  now_ns);
@@ -197,6 +201,11 @@ void SupervisorNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
                                  std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!filtered_.admit(from)) return;  // only the filter's output keeps the filter alive
+  // A wild seq would say "the filter answered" every later sample.
+  if (filtered_sequence_.check(m.stamp().seq(), m.stamp().sample_time_s(), now_ns) !=
+      SequenceVerdict::kAccepted) {
+    return;
+  }
   rig_.on_filtered(m.stamp().seq(), now_ns);
 }
 

@@ -76,6 +76,7 @@ class SupervisorNode : private supervisor::RigOutputs {
   TopicMonitor requests_;
   TopicMonitor sensors_;
   WriterPairing filtered_;  // the loop watchdog hears only the filter
+  SequenceGuard filtered_sequence_;  // and only samples of this run's sequence
 };
 
 }  // namespace ehs::services

@@ -42,6 +42,7 @@ Arrival TimingClassifier::classify(std::uint64_t seq, std::int64_t origin_ns,
     case Arrival::kTooLate:
     case Arrival::kStale: ++counts_.too_late; break;
     case Arrival::kDuplicate: ++counts_.duplicate; break;
+    case Arrival::kOutOfSequence: break;
   }
   return verdict;
 }
@@ -53,6 +54,7 @@ const char* to_string(Arrival a) {
     case Arrival::kTooLate: return "too late";
     case Arrival::kDuplicate: return "duplicate";
     case Arrival::kStale: return "stale";
+    case Arrival::kOutOfSequence: return "out of sequence";
   }
   return "?";
 }

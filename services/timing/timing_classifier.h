@@ -24,7 +24,10 @@ struct TimingThresholds {
   bool ages_judged = true;
 };
 
-enum class Arrival { kOnTime, kLate, kTooLate, kDuplicate, kStale };
+// kOutOfSequence: rejected by the sequence guard before any verdict
+// (sequence_guard.h: a jump beyond the window, a stamp far from the plant
+// time); never counted here, never the newest. The classifier never returns it.
+enum class Arrival { kOnTime, kLate, kTooLate, kDuplicate, kStale, kOutOfSequence };
 
 struct ArrivalCounts {
   std::uint64_t received = 0;
@@ -41,6 +44,10 @@ class TimingClassifier {
   explicit TimingClassifier(TimingThresholds thresholds);
 
   Arrival classify(std::uint64_t seq, std::int64_t origin_ns, std::int64_t receive_ns);
+
+  // A new incarnation of the writer (seq from 0 again): the next sample is
+  // the first, as after start-up; the counts stay.
+  void restart() { any_ = false; newest_ = 0; }
 
   // The age verdict alone (on time, late or too late), without counting.
   Arrival judge_age(std::int64_t age_ns) const;

@@ -12,13 +12,24 @@ constexpr double kP999 = 0.999;
 }  // namespace
 
 TopicMonitor::TopicMonitor(std::string topic, TimingThresholds thresholds,
-                           std::int64_t watchdog_period_ns, std::string producer)
+                           std::int64_t watchdog_period_ns, std::string producer,
+                           SequenceWindow window)
     : topic_(std::move(topic)),
       classifier_(thresholds),
       watchdog_(watchdog_period_ns),
-      pairing_(topic_, std::move(producer)) {}
+      pairing_(topic_, std::move(producer)),
+      sequence_(window) {}
+
+void TopicMonitor::restart_sequence() {
+  sequence_.restart();
+  classifier_.restart();
+}
 
 Arrival TopicMonitor::on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns) {
+  if (sequence_.check(stamp.seq(), stamp.sample_time_s(), receive_ns) !=
+      SequenceVerdict::kAccepted) {
+    return Arrival::kOutOfSequence;
+  }
   const Arrival a = classifier_.classify(stamp.seq(), stamp.origin_time_ns(), receive_ns);
   if (a != Arrival::kDuplicate) {
     watchdog_.on_arrival(receive_ns);
@@ -47,6 +58,7 @@ msg::TimingStats TopicMonitor::report(const std::string& service, std::int64_t n
   s.overruns(overruns_);
   s.rejected(rejected_);
   s.foreign(pairing_.foreign_samples());
+  s.out_of_sequence(sequence_.rejected());
   const std::string& who = pairing_.foreign_writer();
   s.foreign_writer(who.size() <= 127 ? who : who.substr(0, 127));
   s.latency_p50_us(static_cast<double>(ages_.percentile_ns(kP50)) / kNsPerUs);
@@ -77,6 +89,10 @@ std::string describe(const msg::TimingStats& s) {
                 static_cast<unsigned long long>(s.overruns()), s.latency_p50_us(),
                 s.latency_p99_us(), s.latency_p999_us(), s.latency_max_us());
   std::string out = line;
+  if (s.out_of_sequence() > 0) {
+    out += "; " + std::to_string(s.out_of_sequence()) +
+           " out of sequence rejected (a jump beyond the window or a stamp far from the plant time)";
+  }
   if (s.foreign() > 0) {
     out += "; " + std::to_string(s.foreign()) + " foreign samples ignored, the newest " +
            s.foreign_writer().to_string();

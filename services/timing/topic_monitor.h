@@ -13,6 +13,7 @@
 #include "idl/ehs_topics.h"
 #include "services/timing/arrival_watchdog.h"
 #include "services/timing/latency_histogram.h"
+#include "services/timing/sequence_guard.h"
 #include "services/timing/timing_classifier.h"
 #include "services/timing/writer_pairing.h"
 
@@ -22,15 +23,20 @@ class TopicMonitor {
  public:
   // producer: the participant name of the topic's one writer (topic_names.h);
   // empty: the first writer heard.
+  // window: the paired writer's sequence sanity (sequence_guard.h).
   TopicMonitor(std::string topic, TimingThresholds thresholds, std::int64_t watchdog_period_ns,
-               std::string producer = {});
+               std::string producer = {}, SequenceWindow window = {});
 
   // True: from the paired writer, judge and apply it; false: foreign, counted, ignore it.
   bool admit(const SampleOrigin& from) { return pairing_.admit(from); }
   void writer_gone(const WriterId& w) { pairing_.writer_gone(w); }
   const WriterPairing& pairing() const { return pairing_; }
 
+  // kOutOfSequence: rejected by the sequence guard (counted, never the
+  // newest, judged no further): the caller drops it as if it never came.
   Arrival on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns);
+  // A new incarnation of the paired writer: its sequence starts afresh.
+  void restart_sequence();
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
   void on_liveliness_lost() { ++liveliness_lost_; }
   void add_overruns(std::uint64_t n) { overruns_ += n; }
@@ -41,6 +47,7 @@ class TopicMonitor {
   const TimingClassifier& classifier() const { return classifier_; }
   const ArrivalWatchdog& watchdog() const { return watchdog_; }
   const LatencyHistogram& ages() const { return ages_; }
+  const SequenceGuard& sequence() const { return sequence_; }
 
   msg::TimingStats report(const std::string& service, std::int64_t now_ns, bool final_report) const;
 
@@ -50,6 +57,7 @@ class TopicMonitor {
   ArrivalWatchdog watchdog_;
   LatencyHistogram ages_;
   WriterPairing pairing_;
+  SequenceGuard sequence_;
   std::uint64_t deadline_misses_ = 0;
   std::uint64_t liveliness_lost_ = 0;
   std::uint64_t overruns_ = 0;

@@ -244,6 +244,36 @@ TEST(SupervisorFaults, NanRequestsAreRejectedCountedAndLatchAFault) {
   for (const auto& row : trace) ASSERT_TRUE(std::isfinite(row.u_applied_ma)) << row.k;
 }
 
+// Issue 11, finding 2, through the paired writer: the real controller (test
+// fault injection) sends the request for the sample at t = 0.5 s once with
+// seq = 2^62. The supervisor rejects and counts it (never the newest: before
+// the sequence guard every later request was stale, the lockstep loop stalled
+// and the supervisor latched FAULT); the controller answers the plant's
+// re-send with the true stamp and the run goes on to its end, RUNNING, no
+// fault, the count in `ehsctl misses`.
+TEST(SupervisorFaults, AWildRequestSequenceNumberIsRejectedCountedAndTheRigKeepsTracking) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "208", "clock: LOCKSTEP\n", 1.0, "narc",
+               {"--inject-seq-at-s", "0.5", "4611686018427387904"});
+  Ctl ctl{tmp.path, "208", rig.rig};
+  rig.wait_plant(60);
+  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ts::Output o = ctl({"--json", "status"});
+  EXPECT_TRUE(has(o, "\"mode\":\"RUNNING\"")) << o.text;
+  EXPECT_TRUE(has(o, "\"faults_latched\":0,")) << o.text;
+  EXPECT_TRUE(has(o, "\"out_of_sequence\":1}")) << o.text;
+  o = ctl({"misses"});
+  EXPECT_TRUE(has(o, "out of sequence on ehs/valve_request: 1 samples rejected by ehs-supervisor"))
+      << o.text;
+  EXPECT_NE(ts::read_text(tmp.path + "/ctrl.log").find("TEST FAULT INJECTION: one request carries seq"),
+            std::string::npos);
+  const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
+  ASSERT_EQ(trace.size(), 1000u);
+  const auto from_request = static_cast<std::uint32_t>(ehs::msg::COMMAND_FROM_REQUEST);
+  for (const auto& row : trace) ASSERT_EQ(row.source, from_request) << row.k;
+}
+
 // Out of range: 40 mA (4 x the limit) from t = 0.5 s.
 TEST(SupervisorFaults, OutOfRangeRequestsAreRejectedAndCounted) {
   const ts::ScopedDir tmp;

@@ -9,6 +9,7 @@ ehs_add_test(services_base_test
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
           cpu_wakeup_latency_test.cpp cpu_affinity_test.cpp writer_pairing_test.cpp
           endpoint_matches_test.cpp handshake_watch_test.cpp
+          sequence_guard_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
 
@@ -27,7 +28,7 @@ ehs_add_test(services_topic_key_test
   LABELS unit)
 
 ehs_add_test(services_loop_test
-  SOURCES rig_loop_test.cpp
+  SOURCES rig_loop_test.cpp sequence_sanity_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core
   LABELS unit)
 

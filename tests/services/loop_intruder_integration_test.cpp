@@ -92,5 +92,23 @@ TEST(LoopIntruder, ForeignFilteredStatesNeverReachTheController) {
   run_with_intruder(kFilteredState, "");
 }
 
+// Finding 2 from a foreign writer: seq = 2^62 on each loop topic. Pairing
+// already ignores the stranger; the rig's result is still ehs-sim's. (The
+// paired writer's wild seq: sequence_sanity_test.cpp in process, and
+// SupervisorFaults.AWildRequestSequenceNumber... across processes.)
+constexpr const char* kWildSeq = "4611686018427387904";
+TEST(LoopIntruder, WildSequenceOnValveCommandsChangesNothing) {
+  run_with_intruder(kValveCommand, kWildSeq);
+}
+TEST(LoopIntruder, WildSequenceOnValveRequestsChangesNothing) {
+  run_with_intruder(kValveRequest, kWildSeq);
+}
+TEST(LoopIntruder, WildSequenceOnSensorSamplesChangesNothing) {
+  run_with_intruder(kSensorSample, kWildSeq);
+}
+TEST(LoopIntruder, WildSequenceOnFilteredStatesChangesNothing) {
+  run_with_intruder(kFilteredState, kWildSeq);
+}
+
 }  // namespace
 }  // namespace ehs::services

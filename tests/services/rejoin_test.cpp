@@ -190,9 +190,11 @@ msg::ValveRequest request_for(const msg::SensorSample& m, double u_ma) {
 // The join window (RigTiming.auto_run_join_window_s) decides, on the first
 // sensor sample: within it auto-run as before, past it STANDBY at once.
 TEST(RejoinSupervisor, TheJoinWindowDecidesOnTheFirstSensorSample) {
-  const config::Scenario s = scenario(1.0);
+  // 60 s: every first sample below is one of the run's (the sequence guard
+  // rejects a seq past the run's last sample and a stamp that is not seq x T).
+  const config::Scenario s = scenario(60.0);
   const LoopSettings settings = make_loop_settings(s, config::RigConfig());
-  for (const double first_t : {0.0, 0.05, 0.1, 0.1005, 0.5, 30.0}) {
+  for (const double first_t : {0.0, 0.05, 0.1, 0.101, 0.5, 30.0}) {
     SCOPED_TRACE("first sample at t=" + std::to_string(first_t));
     InMemoryBus bus;
     std::vector<msg::ValveCommand> commands;
@@ -219,7 +221,7 @@ TEST(RejoinSupervisor, TheJoinWindowDecidesOnTheFirstSensorSample) {
 // Operated supervisors never auto-run, late or not; their reason stays the
 // operated one.
 TEST(RejoinSupervisor, AnOperatedSupervisorIsUnchangedByTheWindow) {
-  const config::Scenario s = scenario(1.0);
+  const config::Scenario s = scenario(60.0);  // sample 12345 is one of the run's
   const LoopSettings settings = make_loop_settings(s, config::RigConfig());
   InMemoryBus bus;
   SupervisorNode sup(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),

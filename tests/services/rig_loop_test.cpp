@@ -391,6 +391,7 @@ TEST(RigLoop, PlantClampsAnyCommandToTheRatedValveCurrent) {
   for (std::uint64_t k = 0; k < 3; ++k) {
     msg::ValveCommand c;
     c.stamp().seq(k);
+    c.stamp().sample_time_s(static_cast<double>(k) * s.sample_time_s());  // t_k = k T
     c.u_ma(k == 1 ? -1e6 : 50.0);
     plant.on_command(c, 0);
   }
