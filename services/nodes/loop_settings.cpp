@@ -26,6 +26,7 @@ LoopSettings make_loop_settings(const config::Scenario& scenario, const config::
   s.sequence.sample_time_s = s.sample_time_s;
   s.sequence.stamp_tolerance_s = t.stamp_tolerance_s();
   s.sequence.samples = s.steps;
+  s.sequence.resync_samples = t.sequence_resync_samples();
   return s;
 }
 

@@ -32,9 +32,19 @@ SequenceVerdict SequenceGuard::check(std::uint64_t seq, double sample_time_s,
     }
   }
   if (beyond_window(seq, receive_ns)) {
-    ++jumps_;
-    return SequenceVerdict::kJump;
+    const bool coherent = last_jump_ && seq > *last_jump_ &&
+                          (window_.samples == 0 || seq < window_.samples) &&
+                          seq - *last_jump_ - 1 <= window_.ahead;
+    coherent_jumps_ = coherent ? coherent_jumps_ + 1 : 1;
+    last_jump_ = seq;
+    if (window_.resync_samples == 0 || coherent_jumps_ < window_.resync_samples) {
+      ++jumps_;
+      return SequenceVerdict::kJump;
+    }
+    ++resyncs_;  // the writer's sequence is over there: accept it
   }
+  last_jump_.reset();
+  coherent_jumps_ = 0;
   if (!any_ || seq > newest_) {
     newest_ = seq;
     newest_receive_ns_ = receive_ns;
@@ -48,6 +58,8 @@ void SequenceGuard::restart() {
   any_ = false;
   newest_ = 0;
   newest_receive_ns_ = 0;
+  last_jump_.reset();
+  coherent_jumps_ = 0;
 }
 
 const char* to_string(SequenceVerdict v) {

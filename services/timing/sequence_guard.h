@@ -14,12 +14,22 @@
 // not a new "newest" that turns every later sample stale (the rig wedged:
 // issue 11, finding 2). A real-time producer that skipped samples after an
 // overrun stays inside the bound, because the wall clock advanced with it.
+//
+// Re-anchoring: the guard must not wedge the loop the other way. A consumer
+// that was out of the loop for a while (descheduled on a loaded host while a
+// supervisor answered alone, a KEEP_LAST 1 reader that lost samples) sees the
+// writer's sequence far ahead of its newest. When resync_samples jumps in a
+// row form one increasing sequence (each within the window of the one
+// before), that sequence is the writer's: the last of them is accepted and
+// becomes the newest. A lone wild number has no such successors (the true
+// samples that follow are below it) and stays rejected.
 // A new incarnation of the writer (restarted, seq from 0 again) is the
 // caller's to recognise (its identity, the stamp's run id) and restart().
 // Pure: times are arguments; not thread-safe (the owning node serialises).
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 
 namespace ehs::services {
 
@@ -32,6 +42,7 @@ struct SequenceWindow {
   double sample_time_s = 0.0;       // T; 0: stamps not judged
   double stamp_tolerance_s = 0.0;   // |t - k T| accepted
   std::uint64_t samples = 0;        // samples in the run; 0: unknown
+  std::uint32_t resync_samples = 0;  // coherent jumps that re-anchor; 0: never
 };
 
 enum class SequenceVerdict { kAccepted, kJump, kStampOff };
@@ -50,6 +61,7 @@ class SequenceGuard {
   std::uint64_t stamps_off() const { return stamps_off_; }
   std::uint64_t rejected() const { return jumps_ + stamps_off_; }
   std::uint32_t restarts() const { return restarts_; }
+  std::uint32_t resyncs() const { return resyncs_; }
   const SequenceWindow& window() const { return window_; }
 
  private:
@@ -62,6 +74,9 @@ class SequenceGuard {
   std::uint64_t jumps_ = 0;
   std::uint64_t stamps_off_ = 0;
   std::uint32_t restarts_ = 0;
+  std::uint32_t resyncs_ = 0;
+  std::optional<std::uint64_t> last_jump_;  // the newest rejected jump
+  std::uint32_t coherent_jumps_ = 0;        // jumps in a row, each within the window of the last
 };
 
 const char* to_string(SequenceVerdict v);

@@ -94,6 +94,38 @@ TEST(SequenceGuard, ARestartedWriterStartsItsSequenceAfresh) {
   EXPECT_EQ(g.check(4999, t_of(4999), 0), SequenceVerdict::kJump);  // the old newest is gone
 }
 
+TEST(SequenceGuard, AConsumerLeftBehindReAnchorsOnTheWritersCoherentSequence) {
+  SequenceWindow w = lockstep_window();
+  w.resync_samples = 3;
+  SequenceGuard g(w);
+  ASSERT_EQ(g.check(100, t_of(100), 0), SequenceVerdict::kAccepted);
+  // The loop ran on without this consumer (its reader lost 500 samples).
+  EXPECT_EQ(g.check(601, t_of(601), 0), SequenceVerdict::kJump);
+  EXPECT_EQ(g.check(602, t_of(602), 0), SequenceVerdict::kJump);
+  EXPECT_EQ(g.check(610, t_of(610), 0), SequenceVerdict::kAccepted);  // the third in a row
+  EXPECT_EQ(g.resyncs(), 1u);
+  EXPECT_EQ(g.check(611, t_of(611), 0), SequenceVerdict::kAccepted);
+  EXPECT_EQ(g.jumps(), 2u);
+}
+
+TEST(SequenceGuard, WildNumbersWithoutACoherentSequenceNeverReAnchor) {
+  SequenceWindow w = lockstep_window();
+  w.resync_samples = 3;
+  SequenceGuard g(w);
+  ASSERT_EQ(g.check(100, t_of(100), 0), SequenceVerdict::kAccepted);
+  for (std::uint64_t k = 101; k < 200; ++k) {
+    // Every other sample a wild one, far from the one before it.
+    EXPECT_EQ(g.check(5000 + 100 * k, t_of(5000 + 100 * k), 0), SequenceVerdict::kJump) << k;
+    ASSERT_EQ(g.check(k, t_of(k), 0), SequenceVerdict::kAccepted) << k;
+  }
+  // The same wild number repeated is no sequence either, nor numbers past the run.
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(g.check(9000, t_of(9000), 0), SequenceVerdict::kJump);
+  for (std::uint64_t k = 10'000; k < 10'010; ++k) {
+    EXPECT_EQ(g.check(k, t_of(k), 0), SequenceVerdict::kJump) << k;
+  }
+  EXPECT_EQ(g.resyncs(), 0u);
+}
+
 TEST(SequenceGuard, TheDefaultWindowJudgesNothing) {
   SequenceGuard g;
   EXPECT_EQ(g.check(0, 0.0, 0), SequenceVerdict::kAccepted);
