@@ -1,7 +1,7 @@
 // ehs-sim: the in-process simulator. Fast, deterministic, for design work,
 // sweeps and tests (docs/architecture.md, "one idea", way 1).
 //
-//   ehs-sim table1 [--gains PRESET] [--json] [--threads N] [--record-dir DIR]
+//   ehs-sim table1 [--gains PRESET] [--json] [--threads N] [--record-dir DIR] [--duration S]
 //   ehs-sim run --scenario FILE --controller NAME [--gains PRESET] [--noise] --out trace.csv
 //              [--record FILE]
 //   ehs-sim open-loop --input u.csv [--scenario FILE] --out trace.csv
@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   table1->add_flag("--json", json, "Print JSON instead of the table");
   table1->add_option("--threads", threads, "Worker threads (0 = one per core)")->capture_default_str();
+  double case_duration_s = 0;
+  table1->add_option("--duration", case_duration_s,
+                     "Run every case for this many plant seconds instead of its own (as ehs-rig "
+                     "table1 --duration)")
+      ->check(CLI::PositiveNumber);
   std::string record_dir;
   table1->add_option("--record-dir", record_dir,
                      "Write each case's recording and the figures (PNG) into this directory");
@@ -127,7 +132,10 @@ int main(int argc, char** argv) {
 
   try {
     if (table1->parsed()) {
-      const auto cases = ehs::sim::table1_cases(gains);
+      auto cases = ehs::sim::table1_cases(gains);
+      if (case_duration_s > 0) {
+        for (auto& c : cases) c.scenario.set_duration_s(case_duration_s);
+      }
       std::vector<std::string> files;
       if (!record_dir.empty()) {
         std::filesystem::create_directories(record_dir);

@@ -48,14 +48,17 @@ std::vector<Table1Entry> run_table1(const std::vector<Table1Case>& cases, const 
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  std::atomic<bool> failed{false};
   const auto work = [&] {
     for (std::size_t i = next++; i < cases.size(); i = next++) {
+      if (failed) return;  // one case failed: the table is not made, start no other
       try {
         const Table1Case& c = cases[i];
         entries[i] = {c.condition, c.scenario.name(), c.law, c.noisy, runner(c)};
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
+        failed = true;
       }
     }
   };

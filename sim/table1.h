@@ -35,7 +35,9 @@ std::vector<Table1Case> table1_cases(const std::string& gains_preset);
 
 // Runs the cases on up to `threads` threads (0 = hardware concurrency) with
 // `runner` (ehs-sim: run_closed_loop). The order of the result is the order of
-// the cases whatever the scheduling.
+// the cases whatever the scheduling. A runner that throws stops the table: no
+// further case starts, and the first exception is rethrown once the running
+// ones end.
 using Table1Runner = std::function<TrackingMetrics(const Table1Case&)>;
 std::vector<Table1Entry> run_table1(const std::vector<Table1Case>& cases, const Table1Runner& runner,
                                     unsigned threads);

@@ -14,8 +14,6 @@
 // ehs-recorder to each run (docs/recording.md); --record-dir also draws the
 // figures, as `ehs-sim table1 --record-dir` does.
 
-#include <signal.h>
-
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -265,7 +263,14 @@ int main(int argc, char** argv) {
             if (!files.empty()) {
               req.record_file = files[static_cast<std::size_t>(&c - cases.data())];
             }
-            const svc::RigRunResult r = svc::run_rig(req);
+            svc::RigRunResult r;
+            try {
+              r = svc::run_rig(req);
+            } catch (const svc::RigFailure& e) {  // the run names itself; its files stay
+              guardian->release_dir(req.work_dir);
+              throw svc::RigFailure(c.scenario.name() + " " + c.law + (c.noisy ? " with noise" : "") +
+                                    " failed: " + e.what() + "\n  (files kept in " + req.work_dir + ")");
+            }
             drop_dir(req.work_dir);
             if (r.fault_latched) {
               ++faulted;

@@ -144,8 +144,13 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
     // The kind stays the profile's (see kLoopRequest); the numbers are the rig config's.
     const config::RigTiming& t = rig_.timing();
     if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
-    q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
-    q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
+    if (loop_liveliness_applies(rig_)) {
+      q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
+      q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
+    } else {
+      q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
+      q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
+    }
   }
   // Data-sharing only on the loop topics. A state-topic reader (ehs-rig,
   // the recorder) read a stopping service's final report from the writer's
@@ -170,7 +175,9 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
   if (is_loop(kind)) {
     const config::RigTiming& t = rig_.timing();
     if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
-    q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
+    q.liveliness().lease_duration = loop_liveliness_applies(rig_)
+                                        ? seconds(t.liveliness_lease_s())
+                                        : eprosima::fastrtps::c_TimeInfinite;
   }
   if (!data_sharing_allowed(kind)) q.data_sharing().off();
   return q;

@@ -7,6 +7,7 @@ namespace ehs::services {
 
 enum class TopicKind {
   kLoop,         // sensor, filtered, command: best effort, deadline, AUTOMATIC liveliness
+                 // (deadline and lease in real time; in lockstep only if asked)
   // The valve request: as kLoop but MANUAL_BY_PARTICIPANT liveliness. Fast DDS
   // 2.9.1 lets any alive writer of one liveliness kind keep every reader of
   // that kind in a participant alive (eProsima/Fast-DDS#4373, fixed after
@@ -24,6 +25,12 @@ inline constexpr const char* kParticipantProfile = "ehs_participant";
 // time, in lockstep only if asked (RigTiming.lockstep_deadline says why).
 inline bool loop_deadline_applies(const config::RigConfig& rig) {
   return rig.clock() == config::RigConfig::REAL_TIME || rig.timing().lockstep_deadline();
+}
+
+// Whether the loop topics offer and request a finite liveliness lease: always
+// in real time, in lockstep only if asked (RigTiming.lockstep_liveliness says why).
+inline bool loop_liveliness_applies(const config::RigConfig& rig) {
+  return rig.clock() == config::RigConfig::REAL_TIME || rig.timing().lockstep_liveliness();
 }
 
 inline bool is_loop(TopicKind k) { return k == TopicKind::kLoop || k == TopicKind::kLoopRequest; }

@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
   }
   fdds::Publisher* pub = part->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   fdds::Subscriber* sub = part->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  const ehs::config::RigTiming timing;  // the rig's default liveliness
+  const ehs::config::RigTiming timing;  // the rig's default liveliness (writers: accepted by every reader)
   auto writer_qos = [&](TopicKind kind) {
     fdds::DataWriterQos q;
     pub->get_datawriter_qos_from_profile(ehs::services::writer_profile(kind), q);
@@ -300,7 +300,9 @@ int main(int argc, char** argv) {
   fdds::Topic* st = make_topic(topics::kSensorSample, fdds::TypeSupport(new ehs::msg::SensorSamplePubSubType()));
   fdds::DataReaderQos rq;
   sub->get_datareader_qos_from_profile(ehs::services::reader_profile(TopicKind::kLoop), rq);
-  rq.liveliness().lease_duration = eprosima::fastrtps::Duration_t(timing.liveliness_lease_s());
+  // No lease asked: it matches the plant's writer in real time (50 ms offered)
+  // and in lockstep (none offered, RigTiming.lockstep_liveliness) alike.
+  rq.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
   rq.data_sharing().off();
   fdds::DataReader* reader = st ? sub->create_datareader(st, rq, &answer) : nullptr;
   sensors.refused = reader == nullptr;

@@ -79,6 +79,14 @@ ehs_add_test(services_integration_test
 target_compile_definitions(services_integration_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_integration_test ehs-rig ehs-sim)
 
+# ehs-rig table1: rigs side by side equal ehs-sim; a failed run names itself.
+ehs_add_test(services_rig_table1_test
+  SOURCES rig_table1_integration_test.cpp
+  LIBS ehs_rig_launcher
+  LABELS integration)
+target_compile_definitions(services_rig_table1_test PRIVATE ${EHS_RIG_TEST_DEFS})
+add_dependencies(services_rig_table1_test ehs-rig ehs-sim)
+
 # Not ehs_add_test: these measure wall-clock timing, so they also run serially.
 add_executable(services_realtime_test rig_realtime_test.cpp)
 target_include_directories(services_realtime_test PRIVATE ${CMAKE_SOURCE_DIR})

@@ -124,6 +124,16 @@ TEST(RigConfig, DdsDeadlineIsARealTimeContract) {
   EXPECT_TRUE(loop_deadline_applies(rig));
 }
 
+TEST(RigConfig, DdsLivelinessLeaseIsARealTimeContract) {
+  config::RigConfig rig;
+  EXPECT_FALSE(loop_liveliness_applies(rig)) << "lockstep: the stall watchdog instead";
+  rig.mutable_timing()->set_lockstep_liveliness(true);
+  EXPECT_TRUE(loop_liveliness_applies(rig));
+  rig.mutable_timing()->set_lockstep_liveliness(false);
+  rig.set_clock(config::RigConfig::REAL_TIME);
+  EXPECT_TRUE(loop_liveliness_applies(rig));
+}
+
 TEST(RigConfig, ConsistencyWithTheScenario) {
   config::RigConfig rig;
   config::Scenario scenario;

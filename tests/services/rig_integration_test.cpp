@@ -327,11 +327,23 @@ TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
 namespace ehs::services {
 namespace {
 
-// Lockstep: the supervisor hears the controller's liveliness expire and
-// answers the pending sample with the null command; the loop goes on with the
-// valve closed (issue 4's target: safe within 5 ms of plant time).
+// Lockstep: the pending sample waits lockstep_stall_timeout_s for its
+// request, then the supervisor answers it with the null command; the loop
+// goes on with the valve closed (issue 4's target: safe within 5 ms of plant
+// time; plant time does not move while the sample waits).
 TEST(RigIntegration, KilledControllerInLockstepIsDetectedAndTheValveGoesSafe) {
   const ts::KillRun r = ts::kill_controller("clock: LOCKSTEP\n", 159, 20.0, 0.5);
+  ts::expect_safe_after_kill(r, 5);
+  EXPECT_NE(r.supervisor_log.find("controller stalled"), std::string::npos) << r.supervisor_log;
+  EXPECT_EQ(r.supervisor_log.find("controller lost: liveliness"), std::string::npos)
+      << "lockstep carries no liveliness lease by default:\n" << r.supervisor_log;
+}
+
+// timing.lockstep_liveliness: the supervisor hears the controller's
+// liveliness expire instead, one lease after the kill.
+TEST(RigIntegration, KilledControllerInLockstepWithLivelinessIsLivelinessLost) {
+  const ts::KillRun r = ts::kill_controller(
+      "clock: LOCKSTEP\ntiming { lockstep_liveliness: true }\n", 163, 20.0, 0.5);
   ts::expect_safe_after_kill(r, 5);
   EXPECT_NE(r.supervisor_log.find("controller lost: liveliness"), std::string::npos)
       << r.supervisor_log;

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <map>
+#include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -209,3 +211,23 @@ TEST(LawSwitching, UnknownLawInTheScheduleIsRefusedUpFront) {
 
 }  // namespace
 }  // namespace ehs::sim
+
+// ehs-rig table1: a run that fails stops the table; no case starts after it.
+TEST(Table1, AFailingCaseStopsTheTableAndItsErrorComesBack) {
+  const auto cases = ehs::sim::table1_cases("stable");
+  ASSERT_EQ(cases.size(), 18u);
+  std::vector<std::size_t> ran;
+  const auto runner = [&](const ehs::run::Table1Case& c) {
+    const auto i = static_cast<std::size_t>(&c - cases.data());
+    ran.push_back(i);
+    if (i == 2) throw std::runtime_error("case 2 failed");
+    return ehs::run::TrackingMetrics{};
+  };
+  try {
+    ehs::sim::run_table1(cases, runner, 1);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "case 2 failed");
+  }
+  EXPECT_EQ(ran, (std::vector<std::size_t>{0, 1, 2}));
+}
