@@ -2,7 +2,7 @@
 //
 //   ehs-rig run SCENARIO [--controller narc] [--gains stable] [--noise] [--rig FILE]
 //               [--domain N] [--qos FILE] [--out trace.csv] [--keep DIR] [--record FILE]
-//   ehs-rig table1 [--gains stable] [--rig FILE] [--domain N] [--parallel 2] [--json]
+//   ehs-rig table1 [--gains stable] [--rig FILE] [--domain N] [--parallel 4] [--json]
 //                  [--record-dir DIR] [--duration S]
 //
 // `run` starts ehs-supervisor, ehs-controller, ehs-filter and ehs-plant (and
@@ -33,6 +33,7 @@
 #include "services/app/rig_config.h"
 #include "services/app/exit_codes.h"
 #include "services/app/service_config.h"
+#include "services/launcher/domain_pool.h"
 #include "services/launcher/rig_runner.h"
 #include "services/launcher/run_guardian.h"
 #include "services/launcher/stale_shm.h"
@@ -49,8 +50,8 @@ namespace {
 
 namespace svc = ehs::services;
 
-// Concurrent rigs of `table1` use consecutive domains from the base.
-constexpr unsigned kMaxDomainId = 232;
+constexpr unsigned kMaxDomainId = 232;  // table1's rigs: consecutive domains from the base
+constexpr unsigned kMaxParallel = 18;  // one rig per case of Table 1
 // How long the run guardian lets the services stop cleanly (SIGTERM) after
 // ehs-rig died before it kills them: the launcher's own stop grace.
 constexpr std::chrono::milliseconds kGuardianGrace{5000};
@@ -64,7 +65,7 @@ int main(int argc, char** argv) {
   std::string qos, out_file, keep, record_file, record_dir;
   int domain = -1;
   bool noise = false, json = false;
-  unsigned parallel = 2;
+  unsigned parallel = 4;  // lockstep rigs wait on wake-ups: 4 fill 2 cores (docs/benchmarks.md)
   double timeout_s = 0;
   double case_duration_s = 0;
   bool secure = false;
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   table1->add_flag("--json", json, "Print JSON instead of the table");
   table1->add_option("--parallel", parallel, "Rigs run at once (each on its own domain)")
-      ->capture_default_str();
+      ->capture_default_str()->check(CLI::Range(1u, kMaxParallel));
   for (CLI::App* sub : {run, table1}) {
     sub->add_option("--gains", gains, "Gains preset (stable, paper) or a ControllerConfig file")
         ->capture_default_str();
@@ -243,9 +244,8 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(record_dir);
         files = ehs::recording::report::table1_recording_files(cases, record_dir);
       }
-      std::atomic<unsigned> next_domain{0};
       std::atomic<unsigned> faulted{0};
-      const unsigned base = rig.domain_id();
+      svc::DomainPool domains(rig.domain_id(), parallel, kMaxDomainId);
       const auto entries = ehs::sim::run_table1(
           cases,
           [&](const ehs::run::Table1Case& c) {
@@ -253,7 +253,8 @@ int main(int argc, char** argv) {
             req.scenario = c.scenario;
             req.law = c.law;
             req.rig = rig;
-            req.rig.set_domain_id((base + next_domain++ % parallel) % (kMaxDomainId + 1));
+            const svc::DomainPool::Lease held(domains, domains.take());
+            req.rig.set_domain_id(held.domain());
             req.qos_file = qos_file;
             req.bin_dir = svc::own_directory();
             req.work_dir = temporary_dir("");

@@ -2,6 +2,9 @@
 // ehs-sim's per-sample record (services/launcher/run_records.h).
 #include "services/launcher/handshake_retry.h"
 #include "services/launcher/run_records.h"
+#include "services/launcher/domain_pool.h"
+
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -84,6 +87,21 @@ TEST(RetryStalledHandshakes, AnyOtherFailureIsNotRetried) {
                                         }),
                RigFailure);
   EXPECT_EQ(starts, 1);
+}
+
+// table1's rigs side by side: a domain is held by one rig until it ends,
+// whatever order the rigs end in.
+TEST(DomainPool, ADomainGoesToOneRigAtATimeWhateverOrderTheyEnd) {
+  DomainPool pool(231, 3, 232);
+  auto a = std::make_unique<DomainPool::Lease>(pool, pool.take());
+  auto b = std::make_unique<DomainPool::Lease>(pool, pool.take());
+  auto c = std::make_unique<DomainPool::Lease>(pool, pool.take());
+  EXPECT_EQ(a->domain(), 231u);
+  EXPECT_EQ(b->domain(), 232u);
+  EXPECT_EQ(c->domain(), 0u) << "past the highest domain id it wraps to 0";
+  b.reset();  // the second rig ends first
+  const DomainPool::Lease d(pool, pool.take());
+  EXPECT_EQ(d.domain(), 232u) << "only the domain that was given back";
 }
 
 }  // namespace
