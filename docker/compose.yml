@@ -63,7 +63,17 @@ x-ehs-service: &ehs-service
   # The services only need their sockets; nothing is written outside the
   # recordings volume.
   read_only: true
+  # Real-time scheduling the way containers get it (the rig file's
+  # realtime_priority > 0): CAP_SYS_NICE for SCHED_FIFO (it also lifts
+  # RLIMIT_RTPRIO, which some Docker daemons cannot raise) and a memlock
+  # ulimit for mlockall; nothing broader. Where the host refuses SCHED_FIFO
+  # even so (this one does, to --privileged root), each service logs one line,
+  # "real-time scheduling refused (...); running with normal scheduling", and
+  # runs on (services/app/realtime_priority.h). ehsctl drops both below.
   cap_drop: [ALL]
+  cap_add: [SYS_NICE]
+  ulimits:
+    memlock: {soft: -1, hard: -1}
   security_opt: ["no-new-privileges:true"]
   stop_signal: SIGTERM
   stop_grace_period: 5s
@@ -196,6 +206,8 @@ services:
     <<: *ehs-service
     profiles: [tools]
     restart: "no"
+    cap_add: []   # not a loop service: no real-time scheduling
+    ulimits: {}
     healthcheck: {disable: true}
     entrypoint:
       - ehsctl

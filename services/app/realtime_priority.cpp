@@ -12,17 +12,34 @@
 namespace ehs::services {
 namespace {
 
-// The calling thread only (Linux applies the policy per thread).
-void enter_sched_fifo(const config::RigConfig& rig, const char* service) {
+// What step 1 found, for step 2's line: the process's memory lock (errno, 0 = locked).
+int g_mlock_errno = 0;
+
+// The calling thread only (Linux applies the policy per thread); errno, 0 = on.
+int enter_sched_fifo(const config::RigConfig& rig) {
   sched_param p{};
   p.sched_priority = static_cast<int>(rig.realtime_priority());
-  if (sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-    log_line(service, std::string("SCHED_FIFO refused (needs CAP_SYS_NICE): ") +
-                          std::strerror(errno) + "; running with normal scheduling");
-  }
+  return sched_setscheduler(0, SCHED_FIFO, &p) != 0 ? errno : 0;
+}
+
+void report(const char* service, int fifo_errno) {
+  const std::string line = realtime_fallback_line(g_mlock_errno, fifo_errno);
+  if (!line.empty()) log_line(service, line);
 }
 
 }  // namespace
+
+std::string realtime_fallback_line(int mlock_errno, int fifo_errno) {
+  const std::string mlock = mlock_errno == 0 ? ""
+                                             : std::string("mlockall: ") + std::strerror(mlock_errno) +
+                                                   " (needs a memlock ulimit or CAP_IPC_LOCK)";
+  if (fifo_errno != 0) {
+    return std::string("real-time scheduling refused (SCHED_FIFO: ") + std::strerror(fifo_errno) +
+           ", needs CAP_SYS_NICE" + (mlock.empty() ? "" : "; " + mlock) +
+           "); running with normal scheduling";
+  }
+  return mlock.empty() ? "" : "SCHED_FIFO on, memory not locked (" + mlock + ")";
+}
 
 void apply_realtime_priority(const config::RigConfig& rig, const char* service) {
   if (rig.realtime_priority() == 0) return;
@@ -34,15 +51,13 @@ void apply_realtime_priority(const config::RigConfig& rig, const char* service) 
 #else
   constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE;
 #endif
-  if (mlockall(kLockFlags) != 0) {
-    log_line(service, std::string("mlockall refused: ") + std::strerror(errno));
-  }
-  if (rig.transport() == config::RigConfig::UDP) enter_sched_fifo(rig, service);
+  g_mlock_errno = mlockall(kLockFlags) != 0 ? errno : 0;
+  if (rig.transport() == config::RigConfig::UDP) report(service, enter_sched_fifo(rig));
 }
 
 void raise_loop_thread_priority(const config::RigConfig& rig, const char* service) {
   if (rig.realtime_priority() == 0 || rig.transport() == config::RigConfig::UDP) return;
-  enter_sched_fifo(rig, service);
+  report(service, enter_sched_fifo(rig));
 }
 
 }  // namespace ehs::services

@@ -210,6 +210,30 @@ def test_compose_config(args):
                             % (name, missing, sorted(services)))
         h.log("%s: %s" % (name, " ".join(sorted(services))))
     check_compose_secure(compose, os.path.join(docker_dir, "compose.yml"), env)
+    check_compose_realtime(compose, os.path.join(docker_dir, "compose.yml"), env)
+
+
+def check_compose_realtime(compose, path, env):
+    """The loop services get exactly CAP_SYS_NICE and an unlimited memlock
+    ulimit (real-time scheduling the way containers get it), every other
+    capability dropped; ehsctl gets neither."""
+    import yaml
+    res = h.run(compose + ["-f", path, "--profile", "tools", "config"], RUN_TIMEOUT_S, env=env)
+    spec = yaml.safe_load(res.stdout)["services"]
+    for service in COMPOSE_SERVICES:
+        s = spec[service]
+        if s.get("cap_drop") != ["ALL"] or s.get("cap_add") != ["SYS_NICE"]:
+            raise h.Failure("%s: %s has cap_drop %s, cap_add %s; expected [ALL] and [SYS_NICE]"
+                            % (path, service, s.get("cap_drop"), s.get("cap_add")))
+        memlock = (s.get("ulimits") or {}).get("memlock")
+        if memlock not in ({"soft": -1, "hard": -1}, -1):
+            raise h.Failure("%s: %s memlock ulimit %s, expected unlimited" % (path, service, memlock))
+    e = spec["ehsctl"]
+    if e.get("cap_add") or (e.get("ulimits") or {}).get("memlock"):
+        raise h.Failure("%s: ehsctl has cap_add %s, ulimits %s; expected none"
+                        % (path, e.get("cap_add"), e.get("ulimits")))
+    h.log("compose.yml: %s with cap_add [SYS_NICE] and memlock unlimited; ehsctl without"
+          % " ".join(COMPOSE_SERVICES))
 
 
 def volume_spec(v):

@@ -268,7 +268,7 @@ TEST(RigIntegration, PinnedServiceRunsEveryThreadOnItsCpuAndFifoOnlyWhereTheLoop
   }
   EXPECT_GE(threads, 4) << "the DDS threads exist";
   const std::string log_now = ts::read_text(dir + "/filter.log");
-  if (log_now.find("SCHED_FIFO refused") == std::string::npos) {
+  if (log_now.find("real-time scheduling refused") == std::string::npos) {
     EXPECT_EQ(task_policy(proc + "/" + std::to_string(filter.pid())), SCHED_FIFO) << "the loop thread";
     EXPECT_GE(normal, 1) << "the participant's threads keep normal scheduling";
     EXPECT_GE(fifo, 1);

@@ -3,9 +3,18 @@
 // that existed before (the DDS participant's event and receive threads)
 // keep normal scheduling; over UDP the first step already raises it.
 
+#include <linux/capability.h>
 #include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -85,6 +94,72 @@ TEST(ServicePriority, PriorityZeroLeavesSchedulingAlone) {
       EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER);
     }
   });
+}
+
+TEST(ServicePriority, TheFallbackLineSaysWhatWasRefusedAndWhatIsNeeded) {
+  EXPECT_EQ(realtime_fallback_line(0, 0), "");
+  const std::string both = realtime_fallback_line(ENOMEM, EPERM);
+  EXPECT_NE(both.find("real-time scheduling refused (SCHED_FIFO: "), std::string::npos) << both;
+  EXPECT_NE(both.find("needs CAP_SYS_NICE"), std::string::npos) << both;
+  EXPECT_NE(both.find("mlockall: "), std::string::npos) << both;
+  EXPECT_NE(both.find("running with normal scheduling"), std::string::npos) << both;
+  const std::string fifo = realtime_fallback_line(0, EPERM);
+  EXPECT_EQ(fifo.find("mlockall"), std::string::npos) << fifo;
+  const std::string mlock = realtime_fallback_line(ENOMEM, 0);
+  EXPECT_NE(mlock.find("SCHED_FIFO on, memory not locked"), std::string::npos) << mlock;
+}
+
+// Drops CAP_SYS_NICE and CAP_IPC_LOCK from this process (a compose service
+// without cap_add, a user without root) and zeroes RLIMIT_RTPRIO and
+// RLIMIT_MEMLOCK, as the container of a host that refuses them has.
+bool drop_realtime_rights() {
+  __user_cap_header_struct head{_LINUX_CAPABILITY_VERSION_3, 0};
+  __user_cap_data_struct data[2] = {};
+  if (syscall(SYS_capget, &head, data) != 0) return false;
+  for (const int cap : {CAP_SYS_NICE, CAP_IPC_LOCK}) {
+    data[cap / 32].effective &= ~(1u << (cap % 32));
+    data[cap / 32].permitted &= ~(1u << (cap % 32));
+  }
+  if (syscall(SYS_capset, &head, data) != 0) return false;
+  const rlimit zero{0, 0};
+  return setrlimit(RLIMIT_RTPRIO, &zero) == 0 && setrlimit(RLIMIT_MEMLOCK, &zero) == 0;
+}
+
+// The fallback path, in a child process without the rights: both steps run,
+// the service keeps normal scheduling, and the log has exactly one line
+// saying so, for either transport.
+TEST(ServicePriority, WithoutTheRightsOneLineAndNormalScheduling) {
+  for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP}) {
+    char path[] = "/tmp/ehs-priority-XXXXXX";
+    const int fd = mkstemp(path);
+    ASSERT_GE(fd, 0);
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      dup2(fd, STDERR_FILENO);
+      if (!drop_realtime_rights()) _exit(10);
+      const config::RigConfig rig = rig_with(transport, 50);
+      apply_realtime_priority(rig, "ehs-test");
+      raise_loop_thread_priority(rig, "ehs-test");
+      _exit(sched_getscheduler(0) == SCHED_OTHER ? 0 : 11);
+    }
+    int status = 0;
+    waitpid(child, &status, 0);
+    close(fd);
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    std::remove(path);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "10: rights not dropped, 11: not normal scheduling";
+    const std::string log = text.str();
+    std::size_t lines = 0;
+    for (const char ch : log) lines += ch == '\n' ? 1 : 0;
+    EXPECT_EQ(lines, 1u) << log;
+    EXPECT_EQ(log.rfind("ehs-test: real-time scheduling refused (SCHED_FIFO: ", 0), 0u) << log;
+    EXPECT_NE(log.find("; mlockall: "), std::string::npos) << log;
+    EXPECT_NE(log.find("running with normal scheduling"), std::string::npos) << log;
+  }
 }
 
 }  // namespace
