@@ -36,13 +36,15 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
   std::int64_t next_stats = t_activate + stats_ns;
   LoopEnd end = LoopEnd::kStopped;
   std::vector<std::string> stalled;
+  const std::function<bool()> inputs_ready =
+      hooks.loop_inputs_ready ? hooks.loop_inputs_ready : hooks.received_any;
   run_until_stopped(period, o.duration_s, [&](std::int64_t now, std::uint64_t tick) {
     if (hooks.finished && hooks.finished()) {
       end = LoopEnd::kFinished;
       return false;
     }
     dds.assert_liveliness();  // this loop is alive (MANUAL_BY_PARTICIPANT writers)
-    if (now - t_activate <= c.settings.startup_ns && !hooks.received_any()) {
+    if (now - t_activate <= c.settings.startup_ns && !inputs_ready()) {
       // Only while waiting for an input: a stranger named like a rig process
       // must not end a loop that runs.
       stalled = dds.stalled_handshakes(now);
@@ -76,7 +78,7 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
              "DDS-Security handshake with " + who + " not finished " +
                  seconds_text(c.rig.security().handshake_timeout_s()) +
                  " after discovery (Fast DDS 2.9.1, docs/security.md \"Known limits\")");
-  } else if (!hooks.received_any()) {
+  } else if (!inputs_ready()) {
     // Which endpoint never paired (or paired and stayed silent), while every
     // endpoint still exists: at the start-up timeout, or stopped by ehs-rig
     // because another service timed out first.

@@ -33,6 +33,11 @@ enum class LoopEnd { kStopped, kFinished, kStartupTimeout, kCutOff, kHandshakeSt
 struct ServiceLoopHooks {
   // True once every input delivered its first sample.
   std::function<bool()> received_any;
+  // True once every input the loop needs to run has delivered (optional;
+  // default received_any). Until then the service watches its DDS-Security
+  // handshakes (handshake_watch.h): the supervisor hears the sensors whether
+  // or not a stalled handshake keeps the controller's requests away.
+  std::function<bool()> loop_inputs_ready;
   // The program's own end (the scenario is over, the recording failed); optional.
   std::function<bool()> finished;
   // Every period, after the checks (optional); tick as run_until_stopped's.

@@ -88,6 +88,7 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
   supervisor::Mode logged_mode = supervisor::Mode::kInit;
   ServiceLoopHooks hooks;
   hooks.received_any = [&node] { return node.received_any(); };
+  hooks.loop_inputs_ready = [&node] { return node.received_loop_inputs(); };
   hooks.poll = [&](std::int64_t now, std::uint64_t) {
     node.poll(now);
     const bool safe = node.safe_state();

@@ -269,6 +269,12 @@ bool SupervisorNode::received_any() const {
          sensors_.classifier().counts().received > 0;
 }
 
+bool SupervisorNode::received_loop_inputs() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return requests_.classifier().counts().received > 0 &&
+         sensors_.classifier().counts().received > 0;
+}
+
 msg::TimingStats SupervisorNode::request_stats(std::int64_t now_ns, bool final_report) const {
   std::lock_guard<std::mutex> lock(mu_);
   return requests_.report(topics::kServiceSupervisor, now_ns, final_report);

@@ -58,6 +58,8 @@ class SupervisorNode : private supervisor::RigOutputs {
   supervisor::Mode mode() const;
   std::string mode_reason() const;
   bool received_any() const;
+  // Both the sensor samples and the valve requests have delivered.
+  bool received_loop_inputs() const;
   msg::TimingStats request_stats(std::int64_t now_ns, bool final_report) const;
   msg::TimingStats sensor_stats(std::int64_t now_ns, bool final_report) const;
 

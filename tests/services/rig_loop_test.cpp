@@ -179,11 +179,16 @@ TEST(RigLoop, LateJoiningControllerChangesNothing) {
   }
   EXPECT_TRUE(rig.filter.received_any());
   EXPECT_FALSE(rig.controller.received_any());
+  // The supervisor hears the sensors but its loop still waits for requests
+  // (what keeps its start-up handshake watch on, service_loop.h).
+  EXPECT_TRUE(rig.supervisor.received_any());
+  EXPECT_FALSE(rig.supervisor.received_loop_inputs());
   rig.join_controller();
   rig.bus.set_now(4 * rig.settings.resend_ns);
   rig.plant.poll(4 * rig.settings.resend_ns);
   rig.bus.pump();
   ASSERT_TRUE(rig.plant.finished());
+  EXPECT_TRUE(rig.supervisor.received_loop_inputs());
   expect_identical(reference_run(s, "narc"), rig.plant.take_trace(), rig.controller.take_trace());
 }
 
