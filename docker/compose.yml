@@ -65,15 +65,16 @@ x-ehs-service: &ehs-service
   read_only: true
   # Real-time scheduling the way containers get it (the rig file's
   # realtime_priority > 0): CAP_SYS_NICE for SCHED_FIFO (it also lifts
-  # RLIMIT_RTPRIO, which some Docker daemons cannot raise) and a memlock
-  # ulimit for mlockall; nothing broader. Where the host refuses SCHED_FIFO
-  # even so (this one does, to --privileged root), each service logs one line,
-  # "real-time scheduling refused (...); running with normal scheduling", and
-  # runs on (services/app/realtime_priority.h). ehsctl drops both below.
+  # RLIMIT_RTPRIO, which some Docker daemons cannot raise); nothing broader.
+  # No memlock ulimit: this host's daemon refuses to set one ("error setting
+  # rlimit type 8: operation not permitted", every container fails to start),
+  # so mlockall fails and the fallback line says so. Where the host refuses
+  # SCHED_FIFO even so (this one does, to --privileged root), each service
+  # logs one line, "real-time scheduling refused (...); running with normal
+  # scheduling", and runs on (services/app/realtime_priority.h). ehsctl drops
+  # the capability below.
   cap_drop: [ALL]
   cap_add: [SYS_NICE]
-  ulimits:
-    memlock: {soft: -1, hard: -1}
   security_opt: ["no-new-privileges:true"]
   stop_signal: SIGTERM
   stop_grace_period: 5s
@@ -207,7 +208,6 @@ services:
     profiles: [tools]
     restart: "no"
     cap_add: []   # not a loop service: no real-time scheduling
-    ulimits: {}
     healthcheck: {disable: true}
     entrypoint:
       - ehsctl

@@ -214,9 +214,10 @@ def test_compose_config(args):
 
 
 def check_compose_realtime(compose, path, env):
-    """The loop services get exactly CAP_SYS_NICE and an unlimited memlock
-    ulimit (real-time scheduling the way containers get it), every other
-    capability dropped; ehsctl gets neither."""
+    """The loop services get exactly CAP_SYS_NICE (real-time scheduling the
+    way containers get it), every other capability dropped, and no ulimit
+    (this host's Docker daemon refuses a memlock ulimit: no container would
+    start); ehsctl gets no capability."""
     import yaml
     res = h.run(compose + ["-f", path, "--profile", "tools", "config"], RUN_TIMEOUT_S, env=env)
     spec = yaml.safe_load(res.stdout)["services"]
@@ -225,14 +226,13 @@ def check_compose_realtime(compose, path, env):
         if s.get("cap_drop") != ["ALL"] or s.get("cap_add") != ["SYS_NICE"]:
             raise h.Failure("%s: %s has cap_drop %s, cap_add %s; expected [ALL] and [SYS_NICE]"
                             % (path, service, s.get("cap_drop"), s.get("cap_add")))
-        memlock = (s.get("ulimits") or {}).get("memlock")
-        if memlock not in ({"soft": -1, "hard": -1}, -1):
-            raise h.Failure("%s: %s memlock ulimit %s, expected unlimited" % (path, service, memlock))
+        if s.get("ulimits"):
+            raise h.Failure("%s: %s has ulimits %s; expected none" % (path, service, s.get("ulimits")))
     e = spec["ehsctl"]
-    if e.get("cap_add") or (e.get("ulimits") or {}).get("memlock"):
+    if e.get("cap_add") or e.get("ulimits"):
         raise h.Failure("%s: ehsctl has cap_add %s, ulimits %s; expected none"
                         % (path, e.get("cap_add"), e.get("ulimits")))
-    h.log("compose.yml: %s with cap_add [SYS_NICE] and memlock unlimited; ehsctl without"
+    h.log("compose.yml: %s with cap_add [SYS_NICE], no ulimits; ehsctl without"
           % " ".join(COMPOSE_SERVICES))
 
 
