@@ -43,7 +43,10 @@ std::vector<std::string> HandshakeWatch::stalled(std::int64_t now_ns, std::int64
 std::string HandshakeWatch::unauthenticated() const {
   std::string out;
   for (const auto& [prefix, peer] : peers_) {
-    if (peer.state != State::kAuthorized) out += (out.empty() ? "" : ", ") + peer.name;
+    // (A handshake event may come before the discovery callback: no name yet.)
+    if (peer.state != State::kAuthorized && !peer.name.empty()) {
+      out += (out.empty() ? "" : ", ") + peer.name;
+    }
   }
   return out;
 }

@@ -61,5 +61,14 @@ TEST(HandshakeWatch, AnAuthenticationBeforeTheDiscoveryCallbackStillCounts) {
   EXPECT_TRUE(w.stalled(100 * kS, kS, kRig).empty());
 }
 
+TEST(HandshakeWatch, ARefusalBeforeAnyDiscoveryNamesNobody) {
+  HandshakeWatch w;
+  w.refused(prefix(4));
+  EXPECT_EQ(w.unauthenticated(), "");
+  w.discovered(prefix(4), "ehs-filter", true, 0);
+  EXPECT_EQ(w.unauthenticated(), "ehs-filter");
+  EXPECT_TRUE(w.stalled(100 * kS, kS, kRig).empty());  // refused: not pending
+}
+
 }  // namespace
 }  // namespace ehs::services
