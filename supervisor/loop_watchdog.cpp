@@ -20,6 +20,10 @@ void LoopWatchdog::on_sensor(std::uint64_t seq, std::int64_t now_ns) {
     if (!unfiltered_since_ns_ && (!filtered_seq_ || *filtered_seq_ < seq)) {
       unfiltered_since_ns_ = now_ns;
     }
+  } else if (seq == *sensor_seq_ && filtered_seq_ && !unfiltered_since_ns_) {
+    // A re-send of the newest sample: a live filter answers it again
+    // (relay_admission.h), so until it does the filter owes an answer.
+    unfiltered_since_ns_ = now_ns;
   }
   plant_heard_ns_ = now_ns;
   plant_bound_ = {};

@@ -13,7 +13,8 @@
 //                is owed after the run's last sample (real time: within
 //                plant_lost_ns of it, since a plant that overran at the end
 //                skips its last samples unpublished).
-//   filter lost: a sensor sample the supervisor received has had no filtered
+//   filter lost: a sensor sample the supervisor received (new, or a lockstep
+//                re-send, which a live filter answers again) has had no filtered
 //                state of its seq or later for filter_lost_ns. Judged only once
 //                the filter has been heard (its start-up is the start-up
 //                timeout's business).
@@ -55,9 +56,14 @@ class LoopWatchdog {
   const std::string& plant_lost() const { return plant_lost_; }
   const std::string& filter_lost() const { return filter_lost_; }
   // The filter has done its part for sample seq: its filtered state (or a
-  // later one) arrived, or the filter was never heard (nothing to judge by).
-  // A lockstep stall blames the controller only then.
-  bool filter_answered(std::uint64_t seq) const { return !filtered_seq_ || *filtered_seq_ >= seq; }
+  // later one) arrived and it answered every re-send of the newest sample
+  // since, or the filter was never heard (nothing to judge by). A lockstep
+  // stall blames the controller only then: a filter killed after its answer
+  // reached the supervisor but not the controller answers no re-send, and is
+  // the one lost.
+  bool filter_answered(std::uint64_t seq) const {
+    return !filtered_seq_ || (*filtered_seq_ >= seq && !unfiltered_since_ns_);
+  }
 
  private:
   struct Bound {

@@ -77,7 +77,9 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c,
       topics::kSupervisorStatus, TopicKind::kState,
       [&node](const msg::SupervisorStatus& m, std::int64_t now) { node.on_status(m, now); });
   ReaderEvents ev;
-  ev.on_liveliness = [&node](bool a, std::int64_t now) { node.on_filtered_liveliness(a, now); };
+  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
+    node.on_filtered_liveliness(w, a, now);
+  };
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_filtered_deadline(n, now);
   };

@@ -27,7 +27,9 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   auto out = dds.publisher<msg::FilteredState>(topics::kFilteredState, TopicKind::kLoop);
   FilterNode node(c.scenario, c.settings, *out);
   ReaderEvents ev;
-  ev.on_liveliness = [&node](bool a, std::int64_t now) { node.on_sensor_liveliness(a, now); };
+  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
+    node.on_sensor_liveliness(w, a, now);
+  };
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_sensor_deadline(n, now);
   };

@@ -67,7 +67,9 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
                                   [&trace](const PlantTraceRow& r) { trace->append(r); })
                             : nullptr);
   ReaderEvents ev;
-  ev.on_liveliness = [&node](bool alive, std::int64_t now) { node.on_command_liveliness(alive, now); };
+  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool alive, std::int64_t now) {
+    node.on_command_liveliness(w, alive, now);
+  };
   ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_command_deadline(n, now);
   };

@@ -40,7 +40,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
                                                   : SupervisorStart::kOperated,
                       acks.get(), c.rig.timing().auto_run_join_window_s());
   ReaderEvents req_ev;
-  req_ev.on_liveliness = [&node](bool a, std::int64_t now) { node.on_request_liveliness(a, now); };
+  req_ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
+    node.on_request_liveliness(w, a, now);
+  };
   req_ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
     node.on_request_deadline(n, now);
   };

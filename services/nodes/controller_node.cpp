@@ -65,9 +65,9 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
   }
 }
 
-void ControllerNode::on_filtered_liveliness(bool alive, std::int64_t /*now_ns*/) {
+void ControllerNode::on_filtered_liveliness(const SampleOrigin& writer, bool alive, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!alive) monitor_.on_liveliness_lost();
+  monitor_.on_liveliness(writer, alive);  // counts the paired writer's losses only
 }
 
 void ControllerNode::on_filtered_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {

@@ -58,7 +58,7 @@ class ControllerNode {
   // From a DDS reader: only the paired writer's samples are applied.
   void on_filtered(const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now_ns);
   void on_filtered_writer_gone(const WriterId& w, std::int64_t now_ns);
-  void on_filtered_liveliness(bool alive, std::int64_t now_ns);
+  void on_filtered_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns);
   void on_filtered_deadline(std::uint64_t total, std::int64_t now_ns);
   void on_status(const msg::SupervisorStatus& m, std::int64_t now_ns);
   // Test-only fault injection (ehs-controller --inject-nan-at-s,

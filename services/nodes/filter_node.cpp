@@ -32,9 +32,9 @@ void FilterNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& from,
   out_.publish(*last_);
 }
 
-void FilterNode::on_sensor_liveliness(bool alive, std::int64_t /*now_ns*/) {
+void FilterNode::on_sensor_liveliness(const SampleOrigin& writer, bool alive, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!alive) monitor_.on_liveliness_lost();
+  monitor_.on_liveliness(writer, alive);  // counts the paired writer's losses only
 }
 
 void FilterNode::on_sensor_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {

@@ -31,7 +31,7 @@ class FilterNode {
   // (services/timing/writer_pairing.h); the others are counted as foreign.
   void on_sensor(const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now_ns);
   void on_sensor_writer_gone(const WriterId& w, std::int64_t now_ns);
-  void on_sensor_liveliness(bool alive, std::int64_t now_ns);
+  void on_sensor_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns);
   void on_sensor_deadline(std::uint64_t total, std::int64_t now_ns);
 
   bool received_any() const;

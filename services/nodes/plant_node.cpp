@@ -107,10 +107,10 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
   newest_ = cmd;
 }
 
-void PlantNode::on_command_liveliness(bool alive, std::int64_t /*now_ns*/) {
+void PlantNode::on_command_liveliness(const SampleOrigin& writer, bool alive, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
-  command_alive_ = alive;
-  if (!alive) monitor_.on_liveliness_lost();
+  // A stranger's liveliness says nothing about the supervisor's commands.
+  if (monitor_.on_liveliness(writer, alive)) command_alive_ = alive;
 }
 
 void PlantNode::on_command_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {

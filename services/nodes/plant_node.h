@@ -59,7 +59,7 @@ class PlantNode {
   // are applied; a stranger's are counted as foreign and never reach the valve.
   void on_command(const msg::ValveCommand& cmd, const SampleOrigin& from, std::int64_t now_ns);
   void on_command_writer_gone(const WriterId& w, std::int64_t now_ns);
-  void on_command_liveliness(bool alive, std::int64_t now_ns);
+  void on_command_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns);
   void on_command_deadline(std::uint64_t total, std::int64_t now_ns);
   // Lockstep re-send; returns true while sample 0 still waits for its command.
   bool poll(std::int64_t now_ns);

@@ -217,9 +217,9 @@ void SupervisorNode::on_command(const msg::ModeCommand& m, std::int64_t now_ns) 
                   now_ns);
 }
 
-void SupervisorNode::on_request_liveliness(bool alive, std::int64_t now_ns) {
+void SupervisorNode::on_request_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!alive) requests_.on_liveliness_lost();
+  if (!requests_.on_liveliness(writer, alive)) return;  // a stranger's: not the controller
   rig_.on_liveliness(alive, now_ns);
 }
 

@@ -44,7 +44,7 @@ class SupervisorNode : private supervisor::RigOutputs {
   void on_filtered(const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now_ns);
   void on_filtered_writer_gone(const WriterId& w, std::int64_t now_ns);
   void on_command(const msg::ModeCommand& m, std::int64_t now_ns);
-  void on_request_liveliness(bool alive, std::int64_t now_ns);
+  void on_request_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns);
   void on_request_deadline(std::uint64_t total, std::int64_t now_ns);
   // RigSupervisor::poll: the loop watchdog (plant, filter lost), the lockstep
   // stall watchdog and idle command handling.

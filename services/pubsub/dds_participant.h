@@ -209,11 +209,12 @@ class DdsParticipant::Reader final : public Subscription,
   }
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& s) override {
-    if (!events_.on_liveliness) return;
-    if (s.alive_count_change > 0) events_.on_liveliness(true, wall_clock_ns());
-    // Lost (lease expired) or removed (participant lease expired): both count.
-    if (s.alive_count == 0 && s.alive_count_change < 0) {
-      events_.on_liveliness(false, wall_clock_ns());
+    // Per writer (last_publication_handle): an alive stranger on the topic
+    // must not hide the loss of the paired writer (issue 11).
+    if (events_.on_liveliness && s.alive_count_change != 0) {
+      // Lost (lease expired) or removed (participant lease expired): both count.
+      events_.on_liveliness(names_->origin(s.last_publication_handle), s.alive_count_change > 0,
+                            wall_clock_ns());
     }
     if (events_.on_writer_gone && s.not_alive_count_change > 0) {
       events_.on_writer_gone(ParticipantNames::id_of(s.last_publication_handle), wall_clock_ns());

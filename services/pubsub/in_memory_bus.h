@@ -67,7 +67,7 @@ class InMemoryBus {
   // Fault injection: every subscriber of `topic` is told its writer died / revived.
   void set_writer_alive(const std::string& topic, bool alive) {
     for (auto& e : topics_.at(topic).events) {
-      if (e.on_liveliness) e.on_liveliness(alive, now_ns_);
+      if (e.on_liveliness) e.on_liveliness(SampleOrigin{}, alive, now_ns_);
     }
   }
 

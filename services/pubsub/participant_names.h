@@ -69,9 +69,13 @@ class ParticipantNames : public eprosima::fastdds::dds::DomainParticipantListene
 
   // The origin of a sample: its writer's GUID and, when discovered, its name.
   SampleOrigin origin(const eprosima::fastdds::dds::SampleInfo& info) const {
+    return origin(info.publication_handle);
+  }
+  // The same for a writer known by its handle (a liveliness change).
+  SampleOrigin origin(const eprosima::fastdds::dds::InstanceHandle_t& writer) const {
     SampleOrigin o;
     o.known = true;
-    o.writer = id_of(info.publication_handle);
+    o.writer = id_of(writer);
     Prefix p;
     std::copy(o.writer.begin(), o.writer.begin() + p.size(), p.begin());
     std::lock_guard<std::mutex> lock(mu_);

@@ -36,8 +36,10 @@ using SourcedHandler =
 
 // What a subscription reports besides samples. Empty members are not called.
 struct ReaderEvents {
-  // A writer of the topic became alive (true) or lost its liveliness (false).
-  std::function<void(bool alive, std::int64_t now_ns)> on_liveliness;
+  // One writer of the topic became alive (true) or lost its liveliness or
+  // left (false). Per writer: a consumer judges the one it is paired with,
+  // whatever other writers on the topic do (issue 11).
+  std::function<void(const SampleOrigin& writer, bool alive, std::int64_t now_ns)> on_liveliness;
   // DDS requested-deadline missed; total count since the reader was created.
   std::function<void(std::uint64_t total_count, std::int64_t now_ns)> on_deadline_missed;
   // Number of writers now matched.

@@ -38,7 +38,14 @@ class TopicMonitor {
   // A new incarnation of the paired writer: its sequence starts afresh.
   void restart_sequence();
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
-  void on_liveliness_lost() { ++liveliness_lost_; }
+  // A writer's liveliness changed. True when it is the paired writer's (or,
+  // before pairing, a possible producer's): the caller acts on it; a
+  // stranger's is ignored. Losses of the paired writer are counted.
+  bool on_liveliness(const SampleOrigin& writer, bool alive) {
+    if (!pairing_.speaks_for_producer(writer)) return false;
+    if (!alive) ++liveliness_lost_;
+    return true;
+  }
   void add_overruns(std::uint64_t n) { overruns_ += n; }
   // A sample with NaN/Inf where the service acts on it: rejected, treated as missing.
   void on_rejected() { ++rejected_; }

@@ -38,6 +38,12 @@ bool WriterPairing::admit(const SampleOrigin& from) {
   return false;
 }
 
+bool WriterPairing::speaks_for_producer(const SampleOrigin& w) const {
+  if (!w.known) return true;
+  if (paired_) return *paired_ == w.writer;
+  return producer_.empty() || w.participant == producer_;
+}
+
 void WriterPairing::writer_gone(const WriterId& w) {
   if (paired_ && *paired_ == w) paired_.reset();
 }

@@ -31,6 +31,9 @@ class WriterPairing {
   bool admit(const SampleOrigin& from);
   // That writer left (unmatched, liveliness lost): a successor may pair.
   void writer_gone(const WriterId& w);
+  // Whether news about `w` (its liveliness) is news about the producer: the
+  // paired writer, or before pairing any writer that may pair; never a stranger.
+  bool speaks_for_producer(const SampleOrigin& w) const;
 
   bool paired() const { return paired_.has_value(); }
   std::uint64_t foreign_samples() const { return foreign_; }

@@ -169,6 +169,8 @@ int main(int argc, char** argv) {
     fdds::DataWriterQos q;
     pub->get_datawriter_qos_from_profile(ehs::services::writer_profile(kind), q);
     if (ehs::services::is_loop(kind)) {
+      // Offered: accepted by a lockstep reader (none requested) and a real-time one.
+      q.deadline().period = eprosima::fastrtps::Duration_t(timing.deadline_s());
       q.liveliness().lease_duration = eprosima::fastrtps::Duration_t(timing.liveliness_lease_s());
       q.liveliness().announcement_period =
           eprosima::fastrtps::Duration_t(timing.liveliness_announcement_s());

@@ -191,5 +191,5 @@ target_link_libraries(services_loop_intruder_test PRIVATE ehs_rig_launcher GTest
 gtest_discover_tests(services_loop_intruder_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration RUN_SERIAL TRUE)
 target_compile_definitions(services_loop_intruder_test PRIVATE ${EHS_RIG_TEST_DEFS}
-  INTRUDER_BIN="$<TARGET_FILE:security-intruder>")
-add_dependencies(services_loop_intruder_test ehs-rig ehs-sim security-intruder)
+  INTRUDER_BIN="$<TARGET_FILE:security-intruder>" EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+add_dependencies(services_loop_intruder_test ehs-rig ehs-sim security-intruder ehsctl)

@@ -46,7 +46,7 @@ TEST(InMemoryBus, DropsAndDeathsCanBeInjected) {
   std::vector<int> got;
   std::vector<bool> alive;
   ReaderEvents ev;
-  ev.on_liveliness = [&](bool a, std::int64_t) { alive.push_back(a); };
+  ev.on_liveliness = [&](const SampleOrigin&, bool a, std::int64_t) { alive.push_back(a); };
   bus.subscribe<int>("a", [&](const int& v, std::int64_t) { got.push_back(v); }, ev);
   Publisher<int>& pub = bus.publisher<int>("a");
   bus.drop_next("a", 1);

@@ -110,5 +110,62 @@ TEST(LoopIntruder, WildSequenceOnFilteredStatesChangesNothing) {
   run_with_intruder(kFilteredState, kWildSeq);
 }
 
+// Liveliness is judged per paired writer: a stranger writing valve requests
+// at 1 kHz (and so alive) must not hide that the controller went silent. Real
+// time, separate processes: the controller is SIGSTOPped while the intruder
+// keeps answering every sensor sample. The miss policy takes the valve safe
+// and latches FAULT either way; what per-writer liveliness adds is that the
+// supervisor knows the controller is lost, so a `start` after `reset` and
+// `arm` is refused naming it. Before, Fast DDS's alive count (the intruder's
+// writer) never fell to zero and the supervisor took the controller for alive.
+TEST(LoopIntruder, AStrangerAliveOnValveRequestsDoesNotHideASilentController) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 8.0);
+  const std::string rig_file = dir + "/rig.pbtxt";
+  ts::write_text(rig_file, "clock: REAL_TIME\n");
+  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable", "--rig",
+                                           rig_file, "--domain", kDomain};
+  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+    return ts::service_argv(svc, common, extra);
+  };
+  ChildProcess intruder("security-intruder",
+                        {INTRUDER_BIN, "--domain", kDomain, "--qos",
+                         config::resolve_config_path("qos/ehs_qos.xml"), "--writers",
+                         "ehs/valve_request"},
+                        dir + "/intruder.log");
+  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
+  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
+                    dir + "/ctrl.log");
+  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+  ChildProcess plant("ehs-plant", args("ehs-plant", {}), dir + "/plant.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  ::kill(ctrl.pid(), SIGSTOP);
+  // Past the liveliness lease (50 ms) and the miss policy's fault.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  int n = 0;
+  auto ctl = [&](const char* command) {
+    return ts::run({EHSCTL_BIN, "--domain", kDomain, "--rig", rig_file, command},
+                   dir + "/ehsctl" + std::to_string(n++) + ".log", 30);
+  };
+  const ts::Output reset = ctl("reset");
+  const ts::Output arm = ctl("arm");
+  const ts::Output start = ctl("start");
+  ::kill(ctrl.pid(), SIGCONT);
+  ::kill(intruder.pid(), SIGTERM);
+  intruder.stop(std::chrono::milliseconds(5000));
+  for (ChildProcess* p : {&plant, &filter, &ctrl, &sup}) p->stop(std::chrono::milliseconds(3000));
+  const std::string report = ts::read_text(dir + "/intruder.log");
+  EXPECT_EQ(report.find("ehs/valve_request writer: matched 0,"), std::string::npos)
+      << "the intruder must be matched for the test to mean anything:\n" << report;
+  const std::string sup_log = ts::read_text(dir + "/sup.log");
+  EXPECT_NE(sup_log.find("[FAULT]"), std::string::npos) << sup_log;
+  EXPECT_NE(sup_log.find("foreign writer on ehs/valve_request"), std::string::npos) << sup_log;
+  EXPECT_EQ(reset.exit_code, 0) << reset.text;
+  EXPECT_NE(start.exit_code, 0) << start.text;
+  EXPECT_NE(start.text.find("controller lost"), std::string::npos)
+      << "arm: " << arm.text << "\nstart: " << start.text << "\n" << sup_log;
+}
+
 }  // namespace
 }  // namespace ehs::services

@@ -52,8 +52,8 @@ struct Rig {
           supervisor.on_sensor(m, now);
         });
     ReaderEvents request_events;
-    request_events.on_liveliness = [this](bool alive, std::int64_t now) {
-      supervisor.on_request_liveliness(alive, now);
+    request_events.on_liveliness = [this](const SampleOrigin& w, bool alive, std::int64_t now) {
+      supervisor.on_request_liveliness(w, alive, now);
     };
     bus.subscribe<msg::ValveRequest>(
         topics::kValveRequest,
@@ -326,7 +326,7 @@ TEST(RigLoop, RealTimePlantNullsTheValveWhenTheSupervisorDies) {
     rig.plant.tick(k, static_cast<std::int64_t>(k) * kMs);
     rig.bus.pump();
   }
-  rig.plant.on_command_liveliness(false, 100 * kMs);
+  rig.plant.on_command_liveliness(SampleOrigin{}, false, 100 * kMs);
   rig.plant.tick(101, 101 * kMs);
   const auto trace = rig.plant.take_trace();
   EXPECT_EQ(trace.back().u_applied_ma, 0.0);

@@ -66,5 +66,22 @@ TEST(WriterPairing, LocalSamplesAndAnUnnamedProducerPairAsBefore) {
   EXPECT_FALSE(any.admit(writer(4, 1, "bench")));
 }
 
+// Liveliness news counts only for the producer: the paired writer once there
+// is one (an impostor of the same name included: not paired, not the
+// producer), before that any writer of the producer's name; a stranger never.
+TEST(WriterPairing, OnlyThePairedWritersLivelinessSpeaksForTheProducer) {
+  WriterPairing p("ehs/valve_request", "ehs-controller");
+  const SampleOrigin intruder = writer(9, 3, "intruder");
+  const SampleOrigin controller = writer(2, 3, "ehs-controller");
+  const SampleOrigin impostor = writer(7, 3, "ehs-controller");
+  EXPECT_FALSE(p.speaks_for_producer(intruder));
+  EXPECT_TRUE(p.speaks_for_producer(controller));  // not paired yet: it may pair
+  ASSERT_TRUE(p.admit(controller));
+  EXPECT_TRUE(p.speaks_for_producer(controller));
+  EXPECT_FALSE(p.speaks_for_producer(impostor));
+  EXPECT_FALSE(p.speaks_for_producer(intruder));
+  EXPECT_TRUE(p.speaks_for_producer(SampleOrigin{}));  // the in-memory twin's one writer
+}
+
 }  // namespace
 }  // namespace ehs::services

@@ -172,13 +172,14 @@ struct Rig {
   static LoopStamp stamp(std::uint64_t k) {
     return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
   }
-  void sensor(std::uint64_t k) {
+  // repeat: a lockstep re-send of the pending sample (the node's duplicate).
+  void sensor(std::uint64_t k, bool repeat = false) {
     plant::SensorSample m;
     m.seq = k;
     m.t = stamp(k).sample_time_s;
     m.p1 = test::kNominalP1;
     m.p2 = test::kNominalP2;
-    rig.on_sensor(SensorArrival{stamp(k), m, false}, now);
+    rig.on_sensor(SensorArrival{stamp(k), m, repeat}, now);
   }
   void request(std::uint64_t k, double u) {
     RequestArrival r;
@@ -299,6 +300,42 @@ TEST(RigSupervisorLoopWatchdog, ALockstepPlantPausedByTheHostForAHundredMsIsNotL
       r.rig.poll(r.now);
     }
     EXPECT_EQ(r.rig.mode(), lockstep ? Mode::kRunning : Mode::kFault) << r.rig.fault_reason();
+  }
+}
+
+// A lockstep filter killed after its answer to the pending sample reached the
+// supervisor but not the controller (seen once in CI: "controller stalled" for
+// a killed filter). The plant re-sends the pending sample; a live filter
+// answers each re-send again (relay_admission.h), a dead one answers none, so
+// the filter is the one lost. Control: a live filter that answers every
+// re-send while the controller is silent leaves the stall to the controller.
+TEST(RigSupervisorLoopWatchdog, LockstepFilterThatAnswersNoReSendIsLostNotTheController) {
+  constexpr std::int64_t kResend = 20 * kMs;  // RigTiming.lockstep_resend_s
+  for (bool filter_alive : {false, true}) {
+    SCOPED_TRACE(filter_alive ? "filter alive, controller silent" : "filter killed");
+    Rig r(true);
+    r.run(200);
+    const std::int64_t from = r.now;
+    r.sensor(200);
+    r.rig.on_filtered(200, r.now);  // reached the supervisor; the controller never got it
+    while (r.rig.mode() != Mode::kFault && r.now - from < 1000 * kMs) {
+      r.now += kT;
+      if ((r.now - from) % kResend == 0) {
+        r.sensor(200, true);
+        if (filter_alive) r.rig.on_filtered(200, r.now + kT / 10);
+      }
+      r.rig.poll(r.now + kT / 2);
+    }
+    ASSERT_EQ(r.rig.mode(), Mode::kFault);
+    const std::string reason = r.rig.fault_reason();
+    if (filter_alive) {
+      EXPECT_NE(reason.find("controller stalled"), std::string::npos) << reason;
+      EXPECT_LE(r.now - from, 500 * kMs + 2 * kT);
+    } else {
+      EXPECT_EQ(reason.rfind("filter lost: no filtered state for", 0), 0u) << reason;
+      // Owed from the first re-send on: the bound (500 ms) after it, confirmed a period later.
+      EXPECT_LE(r.now - from, kResend + 500 * kMs + 3 * kT);
+    }
   }
 }
 
