@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "recording/mcap/mcap_format.h"
+#include "run/program_names.h"
 
 namespace ehs::recording {
 
 inline constexpr const char* kRunMetadata = "ehs_run";
 inline constexpr const char* kParametersMetadata = "ehs_parameters";
-inline constexpr const char* kSourceSim = "ehs-sim";
-inline constexpr const char* kSourceRig = "ehs-rig";
+inline constexpr const char* kSourceSim = run::kProgramSim;
+inline constexpr const char* kSourceRig = run::kProgramRig;
 inline constexpr const char* kClockInProcess = "in-process";
 inline constexpr const char* kClockLockstep = "lockstep";
 inline constexpr const char* kClockRealTime = "real-time";

@@ -2,6 +2,8 @@
 // Every DDS topic of the rig, in one place. Types and their publishers and
 // consumers: idl/ehs_topics.idl. QoS profile names: configs/qos/ehs_qos.xml.
 
+#include "run/program_names.h"
+
 namespace ehs::services::topics {
 
 // Loop topics: one sample per plant period, best effort, deadline + liveliness.
@@ -23,11 +25,11 @@ inline constexpr const char* kServiceState = "ehs/service_state";          // ms
 inline constexpr const char* kModeCommand = "ehs/mode_command";  // msg::ModeCommand
 
 // Service names (TimingStats.service, ServiceState.service, participant names).
-inline constexpr const char* kServicePlant = "ehs-plant";
-inline constexpr const char* kServiceFilter = "ehs-filter";
-inline constexpr const char* kServiceController = "ehs-controller";
-inline constexpr const char* kServiceSupervisor = "ehs-supervisor";
-inline constexpr const char* kServiceRecorder = "ehs-recorder";
-inline constexpr const char* kServiceLauncher = "ehs-rig";
+inline constexpr const char* kServicePlant = run::kProgramPlant;
+inline constexpr const char* kServiceFilter = run::kProgramFilter;
+inline constexpr const char* kServiceController = run::kProgramController;
+inline constexpr const char* kServiceSupervisor = run::kProgramSupervisor;
+inline constexpr const char* kServiceRecorder = run::kProgramRecorder;
+inline constexpr const char* kServiceLauncher = run::kProgramRig;
 
 }  // namespace ehs::services::topics
