@@ -236,6 +236,11 @@ const char* service_of(const std::string& role) {
 
 // After service_main's configure and start-up steps (the services' own).
 int run_role(const std::string& role, const ServiceOptions& o, const ServiceConfig& c) {
+  if (c.rig.security().enabled()) {  // rig_bench --secure: the floor under the rig's security
+    log_line(service_of(role),
+             "DDS-Security on, protection " +
+                 config::RigSecurity::Protection_Name(c.rig.security().protection()));
+  }
   DdsParticipant dds(c.rig, c.qos_file, service_of(role));
   raise_loop_thread_priority(c.rig, service_of(role));  // before the readers, as the services
   if (role == "plant") return run_plant(o, c.settings, dds);

@@ -12,6 +12,9 @@
 // prints each pair and the medians with the ratio rig / floor. --secure P
 // --vs-insecure N does the same for the secure rig against the insecure one,
 // with each rig's discovery time (ehs-rig start to all four services active).
+// --secure P with --vs-floor N (or --floor) runs the floor under the same
+// DDS-Security as the rig (a throw-away keystore with the rig's identities,
+// protection P), so the secure rig is compared with secure Fast DDS itself.
 //
 //   rig_bench [--mode lockstep|realtime] [--seconds S] [--scenario FILE] [--domain N]
 //             [--rig FILE] [--secure none|sign|encrypt]
@@ -20,6 +23,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -39,6 +43,7 @@
 #include "config/config_loader.h"
 #include "services/app/rig_config.h"
 #include "services/launcher/child_process.h"
+#include "services/launcher/secure_rig.h"
 
 namespace {
 
@@ -55,6 +60,7 @@ constexpr double kFloorGraceS = 30;
 
 struct Bench {
   std::string mode, rig_file, dir;
+  std::string floor_rig_file;  // the floor's: rig_file, or it under --secure
   std::string secure;  // "": insecure; none, sign, encrypt: ehs-rig --secure --protection
   double seconds = 0;
   int domain = 0;
@@ -189,7 +195,7 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
     ring.push_back(std::make_unique<ChildProcess>(
         kServices[i],
         std::vector<std::string>{std::string(EHS_FLOOR_BIN), kFloorRoles[i], "--scenario",
-                                 b.dir + "/scenario.pbtxt", "--rig", b.rig_file, "--domain",
+                                 b.dir + "/scenario.pbtxt", "--rig", b.floor_rig_file, "--domain",
                                  std::to_string(b.domain), "--duration", std::to_string(limit_s)},
         dir + "/" + kServices[i] + ".log"));
   }
@@ -213,6 +219,31 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
   f.ok = f.failure.empty() && f.stepped > 0;
   if (f.failure.empty() && !f.ok) f.failure = "no 'stepped' line in " + dir + "/ehs-plant.log";
   return f;
+}
+
+// The floor under the rig's DDS-Security: a throw-away keystore in
+// b.dir/keystore made by ehs-pki (beside ehs-rig) with the identities of
+// ehs-rig's processes, and a copy of the rig file with security on at the
+// protection of --secure. Returns the copy's path.
+std::string secure_floor_rig(const Bench& b) {
+  const std::string keystore = b.dir + "/keystore";
+  ehs::services::make_throwaway_keystore(
+      std::filesystem::path(EHS_RIG_BIN).parent_path().string(), keystore);
+  ehs::config::RigConfig rig = ehs::services::load_rig_config(b.rig_file);
+  ehs::config::RigSecurity& s = *rig.mutable_security();
+  s.set_enabled(true);
+  s.set_keystore(keystore);
+  ehs::config::RigSecurity::Protection p = ehs::config::RigSecurity::ENCRYPT;
+  std::string upper = b.secure;
+  std::transform(upper.begin(), upper.end(), upper.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  ehs::config::RigSecurity::Protection_Parse(upper, &p);
+  s.set_protection(p);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(rig, &text);
+  const std::string path = b.dir + "/floor_rig.pbtxt";
+  std::ofstream(path) << text;
+  return path;
 }
 
 void print_run(const char* what, const RunFigures& f) {
@@ -322,7 +353,7 @@ int main(int argc, char** argv) {
   app.add_option("--rig", b.rig_file, "Rig config (default: rig/lockstep.pbtxt or rig/realtime.pbtxt)");
   app.add_option("--secure", b.secure,
                  "DDS-Security on (ehs-rig --secure, throw-away keystore) with this payload "
-                 "protection; the floor stays insecure")
+                 "protection; with --floor or --vs-floor the floor runs under the same security")
       ->check(CLI::IsMember({"none", "sign", "encrypt"}));
   auto* floor_flag = app.add_flag("--floor", floor_only,
                                   "Run the middleware's floor (floor_ring) instead of the rig");
@@ -370,6 +401,18 @@ int main(int argc, char** argv) {
 
   std::printf("rig_bench --mode %s --seconds %g --rig %s\n", b.mode.c_str(), b.seconds,
               b.rig_file.c_str());
+  b.floor_rig_file = b.rig_file;
+  if (!b.secure.empty() && (pairs > 0 || floor_only)) {
+    try {
+      b.floor_rig_file = secure_floor_rig(b);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rig_bench: the secure floor's keystore: %s\n", e.what());
+      std::filesystem::remove_all(b.dir);
+      return 1;
+    }
+    std::printf("rig and floor under DDS-Security, protection %s (the floor's keystore: a "
+                "throw-away one, removed at the end)\n", b.secure.c_str());
+  }
   int status = 0;
   auto check = [&status](const RunFigures& f) {
     if (!f.ok) {
@@ -407,6 +450,7 @@ int main(int argc, char** argv) {
     if (check(f)) print_run(floor_only ? "floor" : "rig", f);
   }
 
+  std::filesystem::remove_all(b.dir + "/keystore");  // private keys: never kept
   if (keep_dir.empty() && status == 0) {
     std::filesystem::remove_all(b.dir);
   } else {

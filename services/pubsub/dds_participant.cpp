@@ -10,6 +10,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "services/app/rig_config.h"
+#include "services/pubsub/locator_preference.h"
 #include "services/pubsub/security_settings.h"
 #include "services/topics/topic_names.h"
 
@@ -162,6 +163,7 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
   // and data-sharing delivers it only to readers that the access control
   // matched (docs/security.md).
   if (!data_sharing_allowed(kind)) q.data_sharing().off();
+  if (shared_memory_preferred()) q.endpoint().external_unicast_locators = prefer_shared_memory();
   return q;
 }
 
@@ -180,7 +182,12 @@ dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
                                         : eprosima::fastrtps::c_TimeInfinite;
   }
   if (!data_sharing_allowed(kind)) q.data_sharing().off();
+  if (shared_memory_preferred()) q.endpoint().external_unicast_locators = prefer_shared_memory();
   return q;
+}
+
+bool DdsParticipant::shared_memory_preferred() const {
+  return rig_.transport() != config::RigConfig::UDP;
 }
 
 bool DdsParticipant::data_sharing_allowed(TopicKind kind) const {

@@ -111,6 +111,10 @@ class DdsParticipant {
   // Data-sharing (zero-copy shared segments) on this kind of topic: loop
   // topics over shared memory whose payloads need no crypto plugin.
   bool data_sharing_allowed(TopicKind kind) const;
+  // Shared memory and UDP both on (transport SHARED_MEMORY): endpoints send
+  // to a remote endpoint's shared-memory locator alone when it has one
+  // (locator_preference.h), never to both.
+  bool shared_memory_preferred() const;
 
   config::RigConfig rig_;
   std::string name_;

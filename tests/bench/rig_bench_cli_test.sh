@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # rig_bench through its real command line: one short lockstep pair of the rig
 # and its floor (floor_ring) runs, and one of the secure rig and the insecure
-# one; both step every sample, and the pair table and the per-run figures are
+# one, and one of the secure rig and the floor under the same security; each
+# steps every sample, and the pair table and the per-run figures are
 # printed; bad arguments are refused. Figures are
 # not judged here (benchmarks, docs/benchmarks.md): only that they exist.
 set -u
@@ -29,6 +30,13 @@ check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 
 check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 1000 samples'"
 check "both rigs' discovery times" "[ \$(grep -cE 'all four services active [0-9]+[.][0-9]+ s after ehs-rig started' '$tmp/sec') -eq 2 ]"
 check "the secure pair table" "grep -q 'sec/insec' '$tmp/sec' && grep -Eq '^ +med +[0-9]' '$tmp/sec'"
+"$bench" --mode lockstep --seconds 1 --secure none --vs-floor 1 --domain $domain --keep "$tmp/keep" >"$tmp/sfloor" 2>&1; rc=$?
+cat "$tmp/sfloor"
+check "--secure none --vs-floor 1 exits 0" "[ $rc -eq 0 ]"
+check "the secure rig stepped every sample" "grep -A1 '^rig, pair 1:' '$tmp/sfloor' | grep -q 'stepped 1000 samples'"
+check "the secure floor stepped every sample" "grep -A1 '^floor, pair 1:' '$tmp/sfloor' | grep -q 'stepped 1000 samples'"
+check "every floor process ran under DDS-Security" "[ \$(grep -l 'DDS-Security on, protection NONE' '$tmp'/keep/floor-1/ehs-*.log | wc -l) -eq 4 ]"
+check "the floor's keystore is not kept" "[ ! -e '$tmp/keep/keystore' ]"
 "$bench" --mode lockstep --seconds 1 --vs-insecure 1 >"$tmp/nosec" 2>&1; rc=$?
 check "--vs-insecure without --secure is refused" "[ $rc -eq 2 ] && grep -q 'needs --secure' '$tmp/nosec'"
 

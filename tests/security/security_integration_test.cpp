@@ -257,6 +257,41 @@ TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
   }
 }
 
+// UDP datagrams this network namespace has received (/proc/net/snmp, Udp
+// InDatagrams); the DDS tests run in a namespace of their own.
+unsigned long long udp_datagrams_received() {
+  std::istringstream snmp(ts::read_text("/proc/net/snmp"));
+  std::string header, values;
+  while (std::getline(snmp, header) && std::getline(snmp, values)) {
+    if (header.rfind("Udp:", 0) != 0) continue;
+    std::istringstream h(header), v(values);
+    for (std::string name, value; h >> name && v >> value;) {
+      if (name == "InDatagrams") return std::stoull(value);
+    }
+  }
+  return 0;
+}
+
+// With payloads encrypted the loop cannot use data-sharing; on one host
+// (transport SHARED_MEMORY) its samples travel by the shared-memory
+// transport alone (services/pubsub/locator_preference.h). Fast DDS 2.9.1
+// sent each of them over UDP loopback as well: 5.4 datagrams per lockstep
+// step, against the discovery's few hundred per run now.
+TEST_F(SecureRig, EncryptedLoopTravelsBySharedMemoryAlone) {
+  const ts::ScopedDir tmp;
+  constexpr double kSeconds = 3;
+  const auto steps = static_cast<unsigned long long>(kSeconds * 1000);
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kSeconds);
+  const unsigned long long before = udp_datagrams_received();
+  const ts::Output rig = rig_run(tmp.path, scenario, 191,
+                                 {"--keystore", rig_ks(), "--protection", "encrypt", "--rig",
+                                  rig_file()});
+  const unsigned long long datagrams = udp_datagrams_received() - before;
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  EXPECT_LT(datagrams, steps) << datagrams << " UDP datagrams in a run of " << steps << " steps";
+  expect_equals_sim(tmp.path, scenario, tmp.path + "/rig.csv");
+}
+
 // Fast DDS 2.9.1 can leave the handshake of one pair of participants
 // unfinished for ever (docs/security.md, "Known limits"); a service still
 // waiting for an input that sees it exits with code 7, and ehs-rig starts
