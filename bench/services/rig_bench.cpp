@@ -133,8 +133,11 @@ void read_plant_log(const std::string& plant_log, RunFigures& f) {
 std::map<std::string, ProcStats> watch(const std::function<bool()>& running,
                                        const std::function<std::map<std::string, pid_t>()>& pids) {
   std::map<std::string, ProcStats> last;
+  std::map<std::string, pid_t> seen;
   while (running()) {
     for (const auto& [svc, pid] : pids()) {
+      if (seen[svc] != pid) last[svc] = ProcStats{};  // started again: the new process only
+      seen[svc] = pid;
       const ProcStats p = ehs::bench::read_proc(pid);
       if (p.peak_rss_kb > 0) last[svc].merge(p);  // the last reading before it exits
     }
@@ -166,7 +169,9 @@ RunFigures run_rig(const Bench& b, const std::string& dir) {
                        const std::string out = read_text(log);
                        for (const char* svc : kServices) {
                          const std::string key = std::string("started ") + svc + " (pid ";
-                         const auto at = out.find(key);
+                         // The last start: ehs-rig starts the services again after a
+                         // stalled secure handshake (security.start_attempts).
+                         const auto at = out.rfind(key);
                          if (at != std::string::npos) pids[svc] = std::stoi(out.substr(at + key.size()));
                        }
                        return pids;
