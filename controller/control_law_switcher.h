@@ -31,6 +31,14 @@ class ControlLawSwitcher {
 
   LawId active() const { return active_; }
   void reset();
+  // A new run of the plant (a restarted plant, from t = 0 again; issue 11,
+  // finding 3): every law back to the state ehs-sim builds at t = 0. NARC's
+  // estimates (theta-hat), its observer and disturbance estimate, PID's
+  // integrator: all were adapted along the old run's trajectory and describe
+  // its state, not the new run's, so the new run starts from nominal, as any
+  // run does, and is the run ehs-sim computes. The active law stays (the
+  // supervisor names it; a switch is the operator's).
+  void start_run() { reset(); }
 
  private:
   static std::size_t index(LawId id) { return static_cast<std::size_t>(id); }

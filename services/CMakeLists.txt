@@ -23,6 +23,7 @@ add_library(ehs_rig_base STATIC
   pubsub/endpoint_matches.cpp
   pubsub/handshake_watch.cpp
   timing/sequence_guard.cpp
+  timing/run_epoch.cpp
   app/rig_config.cpp
   app/cpu_wakeup_latency.cpp
   app/cpu_affinity.cpp)

@@ -27,6 +27,8 @@ class MeasurementMonitor {
   }
 
   const std::optional<plant::SensorSample>& newest() const { return newest_; }
+  // A new run of the plant: no measurement until its first sample.
+  void reset() { newest_.reset(); }
 
  private:
   double timeout_s_;

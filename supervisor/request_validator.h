@@ -40,6 +40,8 @@ class RequestValidator {
   std::optional<RequestRejection> check(const ValveRequest& request, double now_s);
 
   double max_age_s() const { return max_age_s_; }
+  // A new run of the plant: its seq begins again, nothing is the newest.
+  void restart() { newest_seq_.reset(); }
 
  private:
   double max_age_s_;

@@ -311,6 +311,17 @@ void RigSupervisor::stop(const std::string& reason, std::int64_t now_ns) {
   out_.status_changed(now_ns);
 }
 
+void RigSupervisor::restart_plant() {
+  newest_.reset();
+  stepped_seq_.reset();
+  waiting_.reset();
+  last_sent_.reset();
+  watchdog_.restart_plant();
+  sup_.restart_plant();
+  last_t_ = 0.0;
+  consecutive_misses_ = 0;
+}
+
 bool RigSupervisor::safe_state() const {
   const Mode m = sup_.mode();
   return phase_ == RigPhase::kStopped || m == Mode::kHold || is_latched(m) ||

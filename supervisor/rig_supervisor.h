@@ -74,6 +74,7 @@ struct LoopStamp {
   std::uint64_t seq = 0;
   double sample_time_s = 0.0;
   std::int64_t origin_time_ns = 0;  // when the plant published sample k
+  std::uint64_t run_id = 0;         // which run of the plant (SampleStamp.run_id)
 };
 
 struct SensorArrival {
@@ -194,6 +195,13 @@ class RigSupervisor {
   void poll(std::int64_t now_ns);
   // Deactivate: the valve to null with `reason`, answered on the newest sample.
   void stop(const std::string& reason, std::int64_t now_ns);
+  // A new run of the plant began (a restarted plant, seq 0 again: the node
+  // saw a new SampleStamp.run_id). Forgets what belongs to the old run: the
+  // newest sample, the stepped seq, a waiting request, the last answer, the
+  // loop watchdog's progress and, in the Supervisor, the last time, the newest
+  // request seq and the measurement (Supervisor::restart_plant). The mode is
+  // kept: a FAULT ("plant lost") stays latched until reset, arm and start.
+  void restart_plant();
 
   RigPhase phase() const { return phase_; }
   // The valve is held at its safe state (HOLD, FAULT, ESTOP, RUNNING past the

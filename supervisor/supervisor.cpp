@@ -61,6 +61,17 @@ Mode Supervisor::auto_run(std::string law, const RunJoin& join) {
   return state_.mode;
 }
 
+void Supervisor::restart_plant() {
+  last_t_.reset();
+  requests_.restart();
+  measurement_.reset();
+  last_valid_request_.reset();
+  hold_position_m_.reset();
+  misses_.reset();
+  degraded_ = false;
+  last_u_ma_ = 0.0;
+}
+
 std::string Supervisor::requests_detail(double now) const {
   std::string s = "no valid valve request within " +
                   std::to_string(static_cast<long long>(std::lround(requests_.max_age_s() * 1e6))) +

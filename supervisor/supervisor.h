@@ -67,6 +67,14 @@ class Supervisor {
   // std::logic_error when not in INIT.
   Mode auto_run(std::string law, const RunJoin& join);
 
+  // A new run of the plant (restarted: its time and seq begin at 0 again).
+  // Forgets what belongs to the old run: the last step's time (so t may
+  // start again at 0), the newest accepted request seq, the measurement, the
+  // last valid request, the captured hold position (a position of the old
+  // run: the safe state nulls the valve until one is captured again) and the
+  // miss count. The mode and a latched fault stay: only reset leaves FAULT.
+  void restart_plant();
+
   Mode mode() const { return state_.mode; }
   const MachineState& state() const { return state_; }
   const SupervisorCounters& counters() const { return out_.counters; }

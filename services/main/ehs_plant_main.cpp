@@ -18,6 +18,7 @@
 #include "services/app/stop_signal.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/plant_node.h"
+#include "services/timing/run_epoch.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
@@ -57,7 +58,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
   ServiceReporter report(dds, kName, o.health_file);
   auto sensor_out = dds.publisher<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop);
-  PlantNode node(c.scenario, s, *sensor_out);
+  PlantNode node(c.scenario, s, *sensor_out, plant_run_id(t_activate));
   // The trace is queued as the plant steps and written by a thread of its own
   // (constant memory over any run length, no formatting inside the period);
   // without --trace-out nothing is kept.

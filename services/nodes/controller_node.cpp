@@ -33,6 +33,11 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
   std::lock_guard<std::mutex> lock(mu_);
   if (!monitor_.admit(from)) return;  // a foreign writer: counted, never controlled on
   if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
+  if (monitor_.take_new_run()) {
+    // A restarted plant (SampleStamp.run_id): a new run, as at t = 0.
+    law_.start_run();
+    last_u_ma_ = 0.0;
+  }
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.
   const control::ReferenceSample r = reference_.at(f.t);

@@ -6,7 +6,9 @@
 //
 // r = reference.at(t_k), out = law.update(f, r, T) for every new sample, in
 // order, as sim/closed_loop.h; a repeat of the newest sample is answered from
-// the cache, an older one is dropped.
+// the cache, an older one is dropped. A sample of a new plant run (a
+// restarted plant: SampleStamp.run_id, run_epoch.h) restarts every law
+// (ControlLawSwitcher::start_run) before it is controlled on.
 //
 // Law switching: the supervisor acknowledges a `switch` and counts it in
 // SupervisorStatus.law_switches; on a status whose count grew, the next

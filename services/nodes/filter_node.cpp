@@ -27,6 +27,7 @@ void FilterNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& from,
   std::lock_guard<std::mutex> lock(mu_);
   if (!monitor_.admit(from)) return;  // a foreign writer: counted, never filtered
   if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
+  if (monitor_.take_new_run()) filter_.reset();  // a restarted plant: a new run, as at t = 0
   const control::FilteredState f = filter_.filter(from_msg(m));
   last_ = to_msg(f, answer_stamp(m.stamp(), now_ns));
   out_.publish(*last_);

@@ -6,7 +6,9 @@
 //
 // Every new sample is filtered once, in order, even when late (the filter's
 // state must see every sample); a repeat of the newest sample is answered from
-// the cache (lockstep re-send), an older one is dropped.
+// the cache (lockstep re-send), an older one is dropped. A sample of a new
+// plant run (a restarted plant: SampleStamp.run_id, run_epoch.h) restarts the
+// filter from its initial state, as ehs-sim's at t = 0.
 
 #include <cstdint>
 #include <mutex>

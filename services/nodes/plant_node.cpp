@@ -6,13 +6,15 @@
 namespace ehs::services {
 
 PlantNode::PlantNode(const config::Scenario& scenario, const LoopSettings& settings,
-                     Publisher<msg::SensorSample>& sensor_out)
+                     Publisher<msg::SensorSample>& sensor_out, std::uint64_t run_id)
     : settings_(settings),
+      run_id_(run_id),
       out_(sensor_out),
       plant_(scenario.plant(), scenario.load()),
       sensors_(scenario.sensor()),
       monitor_(topics::kValveCommand, settings.thresholds, settings.watchdog_ns,
                topics::kServiceSupervisor, settings.sequence) {
+  monitor_.pin_run(run_id_);  // a command of another run answers no sample of ours
   // No reserve for the whole run: ehs-plant streams its rows (a long
   // duration_s must not ask for its whole trace's memory up front).
 }
@@ -34,7 +36,7 @@ void PlantNode::start(std::int64_t now_ns) {
   started_ = true;
   k_ = 0;
   current_ = sensors_.sample(plant_.state(), 0.0, 0);
-  current_msg_ = to_msg(current_, now_ns);
+  current_msg_ = to_msg(current_, now_ns, run_id_);
   publish_current(now_ns);
 }
 
@@ -97,7 +99,7 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
     }
     step_with(cmd.u_ma(), cmd.source(), true, true);
     if (!finished_) {
-      current_msg_ = to_msg(current_, now_ns);
+      current_msg_ = to_msg(current_, now_ns, run_id_);
       publish_current(now_ns);
     }
     return;
@@ -152,7 +154,7 @@ void PlantNode::tick(std::uint64_t due_k, std::int64_t now_ns) {
     step_with(u, source, fresh, i == 0);
   }
   if (!finished_) {
-    current_msg_ = to_msg(current_, now_ns);
+    current_msg_ = to_msg(current_, now_ns, run_id_);
     publish_current(now_ns);
   }
 }

@@ -16,6 +16,11 @@
 // in a burst. Like a valve driver's own watchdog, the plant nulls the valve
 // after max_held_commands held periods or when the command writer loses its
 // liveliness.
+//
+// Run id: every sensor sample carries run_id (SampleStamp.run_id), drawn once
+// when the process starts (services/timing/run_epoch.h plant_run_id), so a
+// restarted plant, at seq 0 again, is a new run to every consumer. Commands
+// are applied only when they answer a sample of this run.
 
 #include <cstdint>
 #include <functional>
@@ -51,7 +56,7 @@ struct PlantTraceRow {
 class PlantNode {
  public:
   PlantNode(const config::Scenario& scenario, const LoopSettings& settings,
-            Publisher<msg::SensorSample>& sensor_out);
+            Publisher<msg::SensorSample>& sensor_out, std::uint64_t run_id = 0);
 
   void start(std::int64_t now_ns);
   void on_command(const msg::ValveCommand& cmd, std::int64_t now_ns);
@@ -82,6 +87,7 @@ class PlantNode {
   void step_with(double u_ma, std::uint32_t source, bool fresh, bool published);
 
   const LoopSettings settings_;
+  const std::uint64_t run_id_;
   Publisher<msg::SensorSample>& out_;
   plant::HydraulicPlant plant_;
   plant::SensorModel sensors_;

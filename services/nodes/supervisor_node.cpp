@@ -17,7 +17,7 @@ constexpr std::size_t kForeignChars = 127;
 std::string clip(const std::string& s, std::size_t n) { return s.size() <= n ? s : s.substr(0, n); }
 
 supervisor::LoopStamp from_msg(const msg::SampleStamp& s) {
-  return {s.seq(), s.sample_time_s(), s.origin_time_ns()};
+  return {s.seq(), s.sample_time_s(), s.origin_time_ns(), s.run_id()};
 }
 
 msg::SampleStamp to_msg(const supervisor::LoopStamp& s, std::int64_t publish_ns) {
@@ -26,6 +26,7 @@ msg::SampleStamp to_msg(const supervisor::LoopStamp& s, std::int64_t publish_ns)
   m.sample_time_s(s.sample_time_s);
   m.origin_time_ns(s.origin_time_ns);
   m.publish_time_ns(publish_ns);
+  m.run_id(s.run_id);
   return m;
 }
 
@@ -53,8 +54,8 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
                 topics::kServiceController, settings.sequence),
       sensors_(topics::kSensorSample, settings.thresholds, settings.watchdog_ns,
                topics::kServicePlant, settings.sequence),
-      filtered_(topics::kFilteredState, topics::kServiceFilter),
-      filtered_sequence_(settings.sequence) {
+      filtered_(topics::kFilteredState, settings.thresholds, settings.watchdog_ns,
+                topics::kServiceFilter, settings.sequence) {
   std::vector<supervisor::RigScheduledSwitch> schedule;
   for (const control::ScheduledSwitch& sw : control::law_schedule(scenario)) {
     schedule.push_back({sw.k, std::string(control::law_name(sw.law)), sw.keep_estimates});
@@ -111,14 +112,15 @@ void SupervisorNode::status_changed(std::int64_t now_ns) {
   s.commands_accepted(n.commands_accepted);
   s.commands_rejected(n.commands_rejected);
   s.faults_latched(n.faults_latched);
-  s.out_of_sequence(requests_.sequence().rejected() + sensors_.sequence().rejected() +
-                    filtered_sequence_.rejected());
-  s.foreign_samples(requests_.pairing().foreign_samples() +
-                    sensors_.pairing().foreign_samples() + filtered_.foreign_samples());
-  const WriterPairing* inputs[] = {&requests_.pairing(), &sensors_.pairing(), &filtered_};
-  for (const WriterPairing* in : inputs) {
-    if (!in->foreign_writer().empty()) {
-      s.foreign_writer(clip(in->foreign_writer(), kForeignChars));
+  const TopicMonitor* inputs[] = {&requests_, &sensors_, &filtered_};
+  for (const TopicMonitor* in : inputs) {
+    s.out_of_sequence(s.out_of_sequence() + in->sequence().rejected() +
+                      in->run().other_run_samples());
+    s.foreign_samples(s.foreign_samples() + in->pairing().foreign_samples());
+  }
+  for (const TopicMonitor* in : inputs) {
+    if (!in->pairing().foreign_writer().empty()) {
+      s.foreign_writer(clip(in->pairing().foreign_writer(), kForeignChars));
       break;
     }
   }
@@ -192,6 +194,7 @@ void SupervisorNode::on_sensor(const msg::SensorSample& m, const SampleOrigin& f
   }
   const Arrival a = sensors_.on_sample(m.stamp(), now_ns);
   if (a == Arrival::kStale || a == Arrival::kOutOfSequence) return;
+  if (sensors_.take_new_run()) rig_.restart_plant();  // a restarted plant: its seq from 0
   rig_.on_sensor(supervisor::SensorArrival{from_msg(m.stamp()), services::from_msg(m),
                                            a == Arrival::kDuplicate},
                  now_ns);
@@ -202,10 +205,7 @@ void SupervisorNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
   std::lock_guard<std::mutex> lock(mu_);
   if (!filtered_.admit(from)) return;  // only the filter's output keeps the filter alive
   // A wild seq would say "the filter answered" every later sample.
-  if (filtered_sequence_.check(m.stamp().seq(), m.stamp().sample_time_s(), now_ns) !=
-      SequenceVerdict::kAccepted) {
-    return;
-  }
+  if (filtered_.on_sample(m.stamp(), now_ns) == Arrival::kOutOfSequence) return;
   rig_.on_filtered(m.stamp().seq(), now_ns);
 }
 

@@ -77,8 +77,7 @@ class SupervisorNode : private supervisor::RigOutputs {
   supervisor::RigSupervisor rig_;
   TopicMonitor requests_;
   TopicMonitor sensors_;
-  WriterPairing filtered_;  // the loop watchdog hears only the filter
-  SequenceGuard filtered_sequence_;  // and only samples of this run's sequence
+  TopicMonitor filtered_;  // the loop watchdog hears only the filter, on this run's sequence
 };
 
 }  // namespace ehs::services

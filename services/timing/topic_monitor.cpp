@@ -18,14 +18,29 @@ TopicMonitor::TopicMonitor(std::string topic, TimingThresholds thresholds,
       classifier_(thresholds),
       watchdog_(watchdog_period_ns),
       pairing_(topic_, std::move(producer)),
-      sequence_(window) {}
+      sequence_(window),
+      run_(window.ahead) {}
 
 void TopicMonitor::restart_sequence() {
   sequence_.restart();
   classifier_.restart();
 }
 
+bool TopicMonitor::take_new_run() {
+  const bool began = new_run_;
+  new_run_ = false;
+  return began;
+}
+
 Arrival TopicMonitor::on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns) {
+  switch (run_.check(stamp.run_id(), stamp.seq())) {
+    case RunVerdict::kOtherRun: return Arrival::kOutOfSequence;
+    case RunVerdict::kNewRun:
+      restart_sequence();
+      new_run_ = true;
+      break;
+    case RunVerdict::kSameRun: break;
+  }
   if (sequence_.check(stamp.seq(), stamp.sample_time_s(), receive_ns) !=
       SequenceVerdict::kAccepted) {
     return Arrival::kOutOfSequence;
@@ -58,7 +73,7 @@ msg::TimingStats TopicMonitor::report(const std::string& service, std::int64_t n
   s.overruns(overruns_);
   s.rejected(rejected_);
   s.foreign(pairing_.foreign_samples());
-  s.out_of_sequence(sequence_.rejected());
+  s.out_of_sequence(sequence_.rejected() + run_.other_run_samples());
   const std::string& who = pairing_.foreign_writer();
   s.foreign_writer(who.size() <= 127 ? who : who.substr(0, 127));
   s.latency_p50_us(static_cast<double>(ages_.percentile_ns(kP50)) / kNsPerUs);

@@ -3,9 +3,10 @@
 // verdicts (timing_classifier.h), age percentiles (latency_histogram.h), its
 // own watchdog (arrival_watchdog.h) and the DDS signals (deadline missed,
 // liveliness lost), the writer it is paired with (writer_pairing.h: samples
-// of any other writer are counted as foreign and ignored), reported as a
-// msg::TimingStats. Not thread-safe: the
-// owning node serialises calls.
+// of any other writer are counted as foreign and ignored), the run it follows
+// (run_epoch.h: a new run of the plant restarts the sequence tracking),
+// reported as a msg::TimingStats. Not thread-safe: the owning node
+// serialises calls.
 
 #include <cstdint>
 #include <string>
@@ -13,6 +14,7 @@
 #include "idl/ehs_topics.h"
 #include "services/timing/arrival_watchdog.h"
 #include "services/timing/latency_histogram.h"
+#include "services/timing/run_epoch.h"
 #include "services/timing/sequence_guard.h"
 #include "services/timing/timing_classifier.h"
 #include "services/timing/writer_pairing.h"
@@ -32,11 +34,18 @@ class TopicMonitor {
   void writer_gone(const WriterId& w) { pairing_.writer_gone(w); }
   const WriterPairing& pairing() const { return pairing_; }
 
-  // kOutOfSequence: rejected by the sequence guard (counted, never the
-  // newest, judged no further): the caller drops it as if it never came.
+  // kOutOfSequence: rejected by the sequence guard or of another run
+  // (counted, never the newest, judged no further): the caller drops it as if
+  // it never came. A sample that starts a new run (run_epoch.h) restarts the
+  // sequence first.
   Arrival on_sample(const msg::SampleStamp& stamp, std::int64_t receive_ns);
   // A new incarnation of the paired writer: its sequence starts afresh.
   void restart_sequence();
+  // True once after a sample started a new run of the plant: the caller
+  // resets its per-run state before it processes the next admitted sample.
+  bool take_new_run();
+  // Only samples of this run (the plant's own) are accepted.
+  void pin_run(std::uint64_t run_id) { run_.pin(run_id); }
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
   // A writer's liveliness changed. True when it is the paired writer's (or,
   // before pairing, a possible producer's): the caller acts on it; a
@@ -55,6 +64,7 @@ class TopicMonitor {
   const ArrivalWatchdog& watchdog() const { return watchdog_; }
   const LatencyHistogram& ages() const { return ages_; }
   const SequenceGuard& sequence() const { return sequence_; }
+  const RunEpoch& run() const { return run_; }
 
   msg::TimingStats report(const std::string& service, std::int64_t now_ns, bool final_report) const;
 
@@ -65,6 +75,8 @@ class TopicMonitor {
   LatencyHistogram ages_;
   WriterPairing pairing_;
   SequenceGuard sequence_;
+  RunEpoch run_;
+  bool new_run_ = false;
   std::uint64_t deadline_misses_ = 0;
   std::uint64_t liveliness_lost_ = 0;
   std::uint64_t overruns_ = 0;

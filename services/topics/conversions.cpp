@@ -17,8 +17,10 @@ msg::SampleStamp answer_stamp(const msg::SampleStamp& upstream, std::int64_t pub
   return s;
 }
 
-msg::SensorSample to_msg(const plant::SensorSample& s, std::int64_t publish_ns) {
+msg::SensorSample to_msg(const plant::SensorSample& s, std::int64_t publish_ns,
+                         std::uint64_t run_id) {
   msg::SensorSample m;
+  m.stamp().run_id(run_id);
   m.stamp().seq(s.seq);
   m.stamp().sample_time_s(s.t);
   m.stamp().origin_time_ns(publish_ns);

@@ -21,8 +21,10 @@ namespace ehs::services {
 // The stamp of a message that answers `upstream`: same sample, new publish time.
 msg::SampleStamp answer_stamp(const msg::SampleStamp& upstream, std::int64_t publish_ns);
 
-// Sensor sample k, published at publish_ns (which is also its origin time).
-msg::SensorSample to_msg(const plant::SensorSample& s, std::int64_t publish_ns);
+// Sensor sample k of plant run run_id, published at publish_ns (which is also
+// its origin time).
+msg::SensorSample to_msg(const plant::SensorSample& s, std::int64_t publish_ns,
+                         std::uint64_t run_id = 0);
 plant::SensorSample from_msg(const msg::SensorSample& m);
 
 msg::FilteredState to_msg(const control::FilteredState& f, const msg::SampleStamp& stamp);

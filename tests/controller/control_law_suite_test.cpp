@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "controller/control_law_factory.h"
+#include "controller/control_law_switcher.h"
 #include "controller/reference_generator.h"
 
 namespace ehs::control {
@@ -45,6 +46,31 @@ TEST_P(EveryLaw, ResetRestoresTheInitialBehaviourExactly) {
   law->reset();
   for (int k = 0; k < 500; ++k) {
     ASSERT_EQ(law->update(state(k), ref.at(k * kT), kT).u_ma, first[k]) << "sample " << k;
+  }
+}
+
+// A new plant run (a restarted plant, issue 11 finding 3): the switcher,
+// after a run and a switch, starts the new run as ehs-sim starts any run at
+// t = 0: every law's outputs and telemetry (NARC's estimates) equal a fresh
+// switcher's with the same active law, bit for bit.
+TEST_P(EveryLaw, SwitcherStartRunIsTheRunAFreshSwitcherComputes) {
+  config::ControllerConfig cfg;
+  const LawId other = GetParam().id == LawId::kNarc ? LawId::kPid : LawId::kNarc;
+  ControlLawSwitcher used(cfg, kLimitMa, kT, other);
+  ReferenceGenerator ref{config::Reference()};
+  double u = 0.0;
+  for (int k = 0; k < 700; ++k) {
+    if (k == 300) used.switch_to(GetParam().id, state(k), ref.at(k * kT), u, true);
+    u = used.update(state(k), ref.at(k * kT), kT).u_ma;
+  }
+  used.start_run();
+  EXPECT_EQ(used.active(), GetParam().id);  // the active law stays
+  ControlLawSwitcher fresh(cfg, kLimitMa, kT, GetParam().id);
+  for (int k = 0; k < 500; ++k) {
+    const ControlOutput a = used.update(state(k), ref.at(k * kT), kT);
+    const ControlOutput b = fresh.update(state(k), ref.at(k * kT), kT);
+    ASSERT_EQ(a.u_ma, b.u_ma) << "sample " << k;
+    ASSERT_EQ(a.telemetry.theta, b.telemetry.theta) << "sample " << k;
   }
 }
 

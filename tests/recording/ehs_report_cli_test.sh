@@ -43,7 +43,7 @@ check "events of a sim recording says there are none" "[ $rc -eq 0 ] && grep -q 
 
 "$report" csv "$tmp/narc.mcap" --topic valve_request --out "$tmp/req.csv" 2>"$tmp/err"; rc=$?
 check "csv exits 0 and counts the rows" "[ $rc -eq 0 ] && grep -q '2000 .valve_request. messages written' '$tmp/err'"
-check "csv has a header and 2000 rows" "[ \$(wc -l < '$tmp/req.csv') -eq 2001 ] && head -1 '$tmp/req.csv' | grep -q '^log_time_ns,publish_time_ns,stamp.seq,stamp.sample_time_s,stamp.origin_time_ns,stamp.publish_time_ns,law,u_ma,'"
+check "csv has a header and 2000 rows" "[ \$(wc -l < '$tmp/req.csv') -eq 2001 ] && head -1 '$tmp/req.csv' | grep -q '^log_time_ns,publish_time_ns,stamp.seq,stamp.sample_time_s,stamp.origin_time_ns,stamp.publish_time_ns,stamp.run_id,law,u_ma,'"
 "$report" csv "$tmp/narc.mcap" --topic ehs/ground_truth --out - >"$tmp/truth.csv" 2>/dev/null
 check "csv to stdout" "[ \$(wc -l < '$tmp/truth.csv') -eq 2001 ]"
 "$report" csv "$tmp/narc.mcap" --topic bogus --out "$tmp/x.csv" 2>"$tmp/err"; rc=$?

@@ -248,8 +248,8 @@ TEST(CsvExport, EveryFieldFromTheSchemaWithExactNumbers) {
   const auto l = lines(out.str());
   ASSERT_EQ(l.size(), 2U);
   EXPECT_EQ(l[0], "log_time_ns,publish_time_ns,stamp.seq,stamp.sample_time_s,stamp.origin_time_ns,"
-                  "stamp.publish_time_ns,x1,x2,p1,p2");
-  EXPECT_EQ(l[1], "1,1,3,0.0030000000000000001,0,0,0.30000000000000004,0,2410000,0");
+                  "stamp.publish_time_ns,stamp.run_id,x1,x2,p1,p2");
+  EXPECT_EQ(l[1], "1,1,3,0.0030000000000000001,0,0,0,0.30000000000000004,0,2410000,0");
   std::ostringstream status;
   EXPECT_EQ(report::write_csv(r, "ehs/supervisor_status", status), 1U);
   EXPECT_NE(status.str().find(",5,0,false,"), std::string::npos) << status.str();  // mode FAULT = 5

@@ -9,7 +9,7 @@ ehs_add_test(services_base_test
           arrival_watchdog_test.cpp rig_config_test.cpp in_memory_bus_test.cpp
           cpu_wakeup_latency_test.cpp cpu_affinity_test.cpp writer_pairing_test.cpp
           endpoint_matches_test.cpp handshake_watch_test.cpp
-          sequence_guard_test.cpp
+          sequence_guard_test.cpp run_epoch_test.cpp
   LIBS ehs_rig_base
   LABELS unit)
 
@@ -28,7 +28,7 @@ ehs_add_test(services_topic_key_test
   LABELS unit)
 
 ehs_add_test(services_loop_test
-  SOURCES rig_loop_test.cpp sequence_sanity_test.cpp
+  SOURCES rig_loop_test.cpp sequence_sanity_test.cpp plant_restart_node_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core
   LABELS unit)
 
@@ -176,6 +176,20 @@ if(TARGET ehsctl)
   target_compile_definitions(services_loop_watchdog_test PRIVATE ${EHS_RIG_TEST_DEFS}
     EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
   add_dependencies(services_loop_watchdog_test ehs-rig ehs-sim ehsctl)
+endif()
+
+# Issue 11, finding 3: a restarted plant rejoins without restarting the rig
+# (domain 218; its tests share it, so serial).
+if(TARGET ehsctl)
+  add_executable(services_plant_restart_test plant_restart_integration_test.cpp)
+  target_include_directories(services_plant_restart_test PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(services_plant_restart_test PRIVATE ehs_rig_launcher GTest::gtest_main
+    ehs_warnings)
+  gtest_discover_tests(services_plant_restart_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS integration RUN_SERIAL TRUE)
+  target_compile_definitions(services_plant_restart_test PRIVATE ${EHS_RIG_TEST_DEFS}
+    EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+  add_dependencies(services_plant_restart_test ehs-rig ehs-sim ehsctl)
 endif()
 
 # No file in services/ over 300 lines.

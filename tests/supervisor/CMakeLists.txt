@@ -7,6 +7,7 @@ ehs_add_test(supervisor_test
     supervisor_config_test.cpp
     rig_supervisor_test.cpp
     loop_watchdog_test.cpp
+    plant_restart_test.cpp
   LIBS ehs_supervisor
   LABELS unit)
 # The docs test compares docs/supervisor.md with the declared table.

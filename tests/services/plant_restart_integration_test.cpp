@@ -1,0 +1,232 @@
+// Issue 11, finding 3: a restarted plant rejoins without restarting the rig.
+// The real executables over Fast DDS (UDP, as loop_watchdog_integration_test.cpp:
+// a process killed holding a Fast DDS 2.9 shared-memory port lock makes its
+// peers abort). A running rig's ehs-plant is SIGKILLed: FAULT "plant lost" is
+// latched. A new ehs-plant with the same arguments (a new run id, seq 0
+// again) pairs once the old writer is gone; until the operator's `ehsctl
+// reset`, `arm`, `start` its samples are answered in the safe state (FAULT
+// stays latched), after them the loop tracks again on the new plant: its
+// trace shows the requests applied and the tracking error bounded.
+// Domain 218 (the tests run serially: they share it).
+#include <signal.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <google/protobuf/text_format.h>
+#include <gtest/gtest.h>
+
+#include "config/config_loader.h"
+#include "controller/reference_generator.h"
+#include "integration_helpers.h"
+#include "services/app/trace_files.h"
+#include "services/pubsub/dds_participant.h"
+#include "services/topics/command_source.h"
+#include "services/topics/topic_names.h"
+
+namespace ehs::services {
+namespace {
+
+namespace ts = testing_support;
+
+constexpr const char* kDomain = "218";
+constexpr int kDomainId = 218;
+// Plant time the first plant runs before the kill, and the new one runs
+// after `start` (s).
+constexpr double kFirstRunS = 2.0;
+constexpr double kRunningAgainS = 4.0;
+// Tracking judged over the last kJudgedS of the new run: |x1 - xd| at most
+// kErrorBoundM (10 % of the 0.05 m reference amplitude; the transient after
+// `start` from rest has settled by then).
+constexpr double kJudgedS = 1.0;
+constexpr double kErrorBoundM = 0.005;
+// Of the samples after start (past the first 0.1 s), at least this share
+// carries a fresh controller request (real time on a loaded host misses some).
+constexpr double kAppliedShare = 0.9;
+
+class StatusWatch {
+ public:
+  explicit StatusWatch(const std::string& rig_text) {
+    config::RigConfig rig;
+    google::protobuf::TextFormat::ParseFromString(rig_text, &rig);
+    rig.set_domain_id(kDomainId);
+    dds_ = std::make_unique<DdsParticipant>(rig, config::resolve_config_path("qos/ehs_qos.xml"),
+                                            "plant-restart-test");
+    sub_ = dds_->subscribe<msg::SupervisorStatus>(
+        topics::kSupervisorStatus, TopicKind::kState,
+        [this](const msg::SupervisorStatus& s, std::int64_t) {
+          std::lock_guard<std::mutex> lock(mu_);
+          last_ = s;
+        });
+  }
+  std::optional<msg::SupervisorStatus> last() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return last_;
+  }
+  template <class Pred>
+  bool wait(double timeout_s, Pred pred) const {
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    do {
+      const auto s = last();
+      if (s && pred(*s)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (std::chrono::steady_clock::now() < deadline);
+    return false;
+  }
+
+ private:
+  std::unique_ptr<DdsParticipant> dds_;
+  std::unique_ptr<Subscription> sub_;
+  mutable std::mutex mu_;
+  std::optional<msg::SupervisorStatus> last_;
+};
+
+std::string describe(const std::optional<msg::SupervisorStatus>& s) {
+  if (!s) return "no status";
+  char line[640];
+  std::snprintf(line, sizeof line, "mode %d, sample %llu at t=%.3f, safe %d, fault '%s', mode '%s'",
+                static_cast<int>(s->mode()),
+                static_cast<unsigned long long>(s->last_sample_seq()), s->last_sample_time_s(),
+                s->safe_state() ? 1 : 0, s->fault_reason().to_string().c_str(),
+                s->mode_reason().to_string().c_str());
+  return line;
+}
+
+void kill_restart_and_rejoin(const char* clock) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const bool real_time = std::string(clock) == "REAL_TIME";
+  // As loop_watchdog_integration_test.cpp: on a loaded host the miss policy
+  // and the controller's lease must not fault the run (not this test's subject).
+  const std::string rig_text = std::string("clock: ") + clock + "\ntransport: UDP\n" +
+                               (real_time ? "timing { liveliness_lease_s: 5 }\n" : "");
+  const std::string rig = dir + "/rig.pbtxt";
+  ts::write_text(rig, rig_text);
+  config::Scenario scen = config::load_scenario("condition1_nominal.pbtxt");
+  scen.set_duration_s(600.0);
+  if (real_time) {
+    scen.mutable_supervisor()->mutable_miss_policy()->set_tolerated_misses(1'000'000);
+    scen.mutable_supervisor()->mutable_miss_policy()->set_escalate_after_misses(1'000'001);
+  }
+  std::string scenario_text;
+  google::protobuf::TextFormat::PrintToString(scen, &scenario_text);
+  const std::string scenario = dir + "/scenario.pbtxt";
+  ts::write_text(scenario, scenario_text);
+  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
+                                           "--rig", rig, "--domain", kDomain};
+  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
+    return ts::service_argv(svc, common, extra);
+  };
+  const std::vector<std::string> plant_args =
+      args("ehs-plant", {"--trace-out", dir + "/plant.csv"});
+  StatusWatch watch(rig_text);
+  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
+  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
+                    dir + "/ctrl.log");
+  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
+  auto plant = std::make_unique<ChildProcess>("ehs-plant", plant_args, dir + "/plant.log");
+  auto logs = [&] {
+    return "supervisor:\n" + ts::read_text(dir + "/sup.log") + "controller:\n" +
+           ts::read_text(dir + "/ctrl.log") + "filter:\n" + ts::read_text(dir + "/filter.log") +
+           "new plant:\n" + ts::read_text(dir + "/plant2.log");
+  };
+  auto stop_all = [&] {
+    for (ChildProcess* p : {plant.get(), &filter, &ctrl, &sup}) {
+      p->stop(std::chrono::milliseconds(5000));
+    }
+  };
+  auto ctl = [&](const char* command) {
+    const ts::Output o = ts::run({EHSCTL_BIN, "--domain", kDomain, "--rig", rig, command},
+                                 dir + "/ehsctl_" + command + ".log", 30);
+    EXPECT_EQ(o.exit_code, 0) << command << ": " << o.text;
+  };
+
+  ASSERT_TRUE(watch.wait(60, [](const msg::SupervisorStatus& s) {
+    return s.mode() == msg::MODE_RUNNING && s.last_sample_time_s() > kFirstRunS;
+  })) << describe(watch.last()) << "\n" << logs();
+
+  ::kill(plant->pid(), SIGKILL);
+  plant->stop(std::chrono::milliseconds(1000));  // reaps it
+  ASSERT_TRUE(watch.wait(10, [](const msg::SupervisorStatus& s) {
+    return s.mode() == msg::MODE_FAULT;
+  })) << describe(watch.last()) << "\n" << logs();
+  EXPECT_EQ(watch.last()->fault_reason().to_string().rfind("plant lost", 0), 0u)
+      << describe(watch.last());
+  const std::uint64_t forwarded_at_fault = watch.last()->commands_forwarded();
+
+  // The same plant again: same arguments (its trace file is its own).
+  plant = std::make_unique<ChildProcess>(
+      "ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant2.csv"}), dir + "/plant2.log");
+  // The new run goes on (seq from 0 again), answered safe: FAULT stays latched.
+  ASSERT_TRUE(watch.wait(30, [](const msg::SupervisorStatus& s) {
+    return s.last_sample_time_s() > 0.5 && s.last_sample_time_s() < kFirstRunS;
+  })) << "the new plant's run never reached the supervisor: " << describe(watch.last()) << "\n"
+      << logs();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const msg::SupervisorStatus before_reset = *watch.last();
+  EXPECT_EQ(before_reset.mode(), msg::MODE_FAULT) << describe(before_reset);
+  EXPECT_TRUE(before_reset.safe_state()) << describe(before_reset);
+  EXPECT_EQ(before_reset.commands_forwarded(), forwarded_at_fault) << "a request reached the valve";
+
+  ctl("reset");
+  ctl("arm");
+  ctl("start");
+  ASSERT_TRUE(watch.wait(10, [](const msg::SupervisorStatus& s) {
+    return s.mode() == msg::MODE_RUNNING;
+  })) << describe(watch.last()) << "\n" << logs();
+  const double t_start = watch.last()->last_sample_time_s();
+  ASSERT_TRUE(watch.wait(60, [&](const msg::SupervisorStatus& s) {
+    return s.last_sample_time_s() > t_start + kRunningAgainS;
+  })) << describe(watch.last()) << "\n" << logs();
+  const msg::SupervisorStatus running = *watch.last();
+  EXPECT_EQ(running.mode(), msg::MODE_RUNNING) << describe(running);
+  EXPECT_FALSE(running.safe_state()) << describe(running);
+  stop_all();
+
+  const std::vector<PlantTraceRow> trace = read_plant_trace(dir + "/plant2.csv");
+  ASSERT_GT(trace.size(), before_reset.last_sample_seq()) << logs();
+  // Before reset: nothing but the safe state reached the new plant.
+  for (std::size_t k = 0; k <= before_reset.last_sample_seq(); ++k) {
+    ASSERT_FALSE(is_request_source(trace[k].source)) << k;
+    ASSERT_EQ(trace[k].u_applied_ma, 0.0) << k;
+  }
+  // After start: the controller's requests applied, the tracking error bounded.
+  const control::ReferenceGenerator reference(scen.reference());
+  std::size_t after_start = 0;
+  std::size_t applied = 0;
+  double max_error = 0.0;
+  const double t_end = trace.back().t;
+  for (const PlantTraceRow& r : trace) {
+    if (r.t < t_start + 0.1) continue;
+    ++after_start;
+    if (r.fresh && is_request_source(r.source)) ++applied;
+    if (r.t >= t_end - kJudgedS) {
+      max_error = std::max(max_error, std::fabs(r.truth.x1 - reference.at(r.t).xd));
+    }
+  }
+  std::printf("%s: new plant started at t=%.3f s, %zu of %zu samples after it commanded, "
+              "max |x1 - xd| over the last %.1f s %.6f m\n",
+              clock, t_start, applied, after_start, kJudgedS, max_error);
+  ASSERT_GT(after_start, 0u);
+  EXPECT_GE(static_cast<double>(applied), kAppliedShare * static_cast<double>(after_start));
+  EXPECT_LE(max_error, kErrorBoundM);
+}
+
+TEST(PlantRestartIntegration, RealTimeRestartedPlantIsSafeUntilResetArmStartThenTracks) {
+  kill_restart_and_rejoin("REAL_TIME");
+}
+
+TEST(PlantRestartIntegration, LockstepRestartedPlantIsSafeUntilResetArmStartThenTracks) {
+  kill_restart_and_rejoin("LOCKSTEP");
+}
+
+}  // namespace
+}  // namespace ehs::services

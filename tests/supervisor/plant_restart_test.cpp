@@ -1,0 +1,165 @@
+// A restarted plant rejoins without restarting the rig (issue 11, finding 3):
+// RigSupervisor::restart_plant and Supervisor::restart_plant forget the old
+// plant run (its newest sample and seq, its time, the watchdog's progress),
+// so the new run's samples from seq 0 are stepped again; FAULT ("plant
+// lost") stays latched and the valve safe until reset, arm and start, then
+// the requests reach the new plant. Wall time is injected; no DDS.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "supervisor/rig_supervisor.h"
+#include "supervisor/supervisor.h"
+#include "supervisor_script.h"
+
+namespace ehs::supervisor {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+constexpr std::int64_t kT = kMs;  // the sample period
+constexpr double kU = 1.0;        // every request's current, mA
+
+struct Outputs : RigOutputs {
+  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
+  void status_changed(std::int64_t) override {}
+  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
+  std::vector<RigValveCommand> commands;
+  std::vector<RigAck> acks;
+};
+
+// The rig supervisor with its watchdog on (T = 1 ms, the default periods).
+struct Rig {
+  explicit Rig(bool lockstep)
+      : rig(config::SupervisorConfig(), 10.0,
+            RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}, RigStart::kAutoRun, "narc",
+            out) {}
+  LoopStamp stamp(std::uint64_t k) const {
+    return {k, static_cast<double>(k) * test::kSampleTime, now, run_id};
+  }
+  // Samples from..from+n-1 of a healthy loop, one per ms: sensor, filtered, request, poll.
+  void run(std::uint64_t from, std::uint64_t n) {
+    for (std::uint64_t k = from; k < from + n; ++k, now += kT) {
+      plant::SensorSample m;
+      m.seq = k;
+      m.t = stamp(k).sample_time_s;
+      m.p1 = test::kNominalP1;
+      m.p2 = test::kNominalP2;
+      rig.on_sensor(SensorArrival{stamp(k), m, false}, now);
+      rig.on_filtered(k, now);
+      RequestArrival r;
+      r.stamp = stamp(k);
+      r.u_ma = kU;
+      r.law = "narc";
+      rig.on_request(r, now);
+      rig.poll(now + kT / 2);
+    }
+  }
+  void command(CommandKind kind) {
+    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false}, now);
+  }
+  Outputs out;
+  RigSupervisor rig;
+  std::int64_t now = 0;
+  std::uint64_t id = 0;
+  std::uint64_t run_id = 1;
+};
+
+TEST(RigSupervisorPlantRestart, NewRunIsSteppedSafeUntilResetArmStartThenTheRequestsReachIt) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    Rig r(lockstep);
+    r.run(0, 200);
+    ASSERT_EQ(r.rig.mode(), Mode::kRunning);
+    // The plant dies: FAULT "plant lost" on the wall clock.
+    for (std::int64_t waited = 0; r.rig.mode() != Mode::kFault && waited < 1000 * kMs;
+         waited += kT) {
+      r.now += kT;
+      r.rig.poll(r.now);
+    }
+    ASSERT_EQ(r.rig.mode(), Mode::kFault);
+    EXPECT_EQ(r.rig.fault_reason().rfind("plant lost", 0), 0u) << r.rig.fault_reason();
+
+    // A new ehs-plant: a new run, seq 0 again.
+    r.rig.restart_plant();
+    r.run_id = 2;
+    const std::size_t sent = r.out.commands.size();
+    r.run(0, 50);
+    // Every sample of the new run is answered, safe: nothing commands it yet.
+    ASSERT_GE(r.out.commands.size(), sent + 49);
+    for (std::size_t i = sent; i < r.out.commands.size(); ++i) {
+      const RigValveCommand& c = r.out.commands[i];
+      EXPECT_TRUE(is_safe(c.source)) << i;
+      EXPECT_EQ(c.u_ma, 0.0) << i;  // no hold position of the old run: null
+      EXPECT_EQ(c.stamp.run_id, 2u) << i;
+    }
+    EXPECT_EQ(r.out.commands.back().stamp.seq, 49u);
+    EXPECT_EQ(r.rig.mode(), Mode::kFault);  // latched until the operator resets
+    EXPECT_TRUE(r.rig.safe_state());
+
+    // reset, arm, start: each accepted, then the requests reach the new plant.
+    const std::size_t acks = r.out.acks.size();
+    std::uint64_t k = 50;
+    for (CommandKind kind : {CommandKind::kReset, CommandKind::kArm, CommandKind::kStart}) {
+      r.command(kind);
+      r.run(k, 5);
+      k += 5;
+    }
+    ASSERT_EQ(r.out.acks.size(), acks + 3);
+    for (std::size_t i = acks; i < acks + 3; ++i) {
+      EXPECT_TRUE(r.out.acks[i].accepted) << r.out.acks[i].reason;
+    }
+    EXPECT_EQ(r.out.acks[acks].mode_after, Mode::kStandby);
+    EXPECT_EQ(r.rig.mode(), Mode::kRunning);
+    EXPECT_EQ(r.out.commands.back().stamp.seq, k - 1);
+    EXPECT_EQ(r.out.commands.back().source, CommandSource::kRequest);
+    EXPECT_DOUBLE_EQ(r.out.commands.back().u_ma, kU);
+    EXPECT_TRUE(r.rig.fault_reason().empty()) << r.rig.fault_reason();
+    EXPECT_NE(r.rig.status().fault_history.find("plant lost"), std::string::npos);
+  }
+}
+
+TEST(RigSupervisorPlantRestart, ControlWithoutRestartTheNewRunIsNeverAnswered) {
+  Rig r(/*lockstep=*/true);
+  r.run(0, 200);
+  for (int i = 0; i < 1000 && r.rig.mode() != Mode::kFault; ++i) r.rig.poll(r.now += kT);
+  ASSERT_EQ(r.rig.mode(), Mode::kFault);
+  const std::size_t sent = r.out.commands.size();
+  r.run_id = 2;
+  r.run(0, 50);  // seq 0.. below the stepped 199: never stepped, never answered
+  EXPECT_EQ(r.out.commands.size(), sent);
+}
+
+// The facade: time, request seq and measurement begin again.
+TEST(SupervisorPlantRestart, TimeRequestSeqAndMeasurementBeginAgain) {
+  Supervisor sup(config::SupervisorConfig(), 10.0);
+  sup.force_running("narc");
+  SupervisorInput in;
+  for (std::uint64_t k = 0; k < 300; ++k) {
+    in.t = static_cast<double>(k) * test::kSampleTime;
+    plant::SensorSample m;
+    m.seq = k;
+    m.t = in.t;
+    m.p1 = test::kNominalP1;
+    m.p2 = test::kNominalP2;
+    in.measurement = m;
+    in.request = ValveRequest{kU, k, in.t};
+    sup.step(in);
+  }
+  const std::uint64_t accepted = sup.counters().requests_accepted;
+  in.t = 0.0;
+  in.measurement->seq = 0;
+  in.measurement->t = 0.0;
+  in.request = ValveRequest{kU, 0, 0.0};
+  EXPECT_THROW(sup.step(in), std::invalid_argument);  // without: t went back
+  sup.restart_plant();
+  const SupervisorOutput& out = sup.step(in);
+  EXPECT_EQ(sup.counters().requests_accepted, accepted + 1);  // seq 0 is not out of order
+  EXPECT_EQ(sup.counters().measurements_out_of_order, 0u);
+  EXPECT_EQ(out.source, CommandSource::kRequest);
+  EXPECT_EQ(out.mode, Mode::kRunning);
+}
+
+}  // namespace
+}  // namespace ehs::supervisor
