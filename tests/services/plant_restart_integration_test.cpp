@@ -48,8 +48,11 @@ constexpr double kRunningAgainS = 4.0;
 constexpr double kJudgedS = 1.0;
 constexpr double kErrorBoundM = 0.005;
 // Of the samples after start (past the first 0.1 s), at least this share
-// carries a fresh controller request (real time on a loaded host misses some).
-constexpr double kAppliedShare = 0.9;
+// applies a controller request (fresh, or held by the plant over a late one),
+// and at least kFreshShare a fresh one (real time at load 12 on 2 cores: 79 %).
+constexpr double kAppliedShare = 0.95;
+constexpr double kFreshShare = 0.5;
+constexpr std::uint32_t kLostPeriods = 1000;
 
 class StatusWatch {
  public:
@@ -105,14 +108,20 @@ void kill_restart_and_rejoin(const char* clock) {
   const std::string& dir = tmp.path;
   const bool real_time = std::string(clock) == "REAL_TIME";
   // As loop_watchdog_integration_test.cpp: on a loaded host the miss policy
-  // and the controller's lease must not fault the run (not this test's subject).
+  // and the controller's lease must not fault the run, nor the plant null its
+  // valve after a few late commands (not this test's subject).
   const std::string rig_text = std::string("clock: ") + clock + "\ntransport: UDP\n" +
-                               (real_time ? "timing { liveliness_lease_s: 5 }\n" : "");
+                               (real_time ? "timing { liveliness_lease_s: 5 max_held_commands: 1000 }\n" : "");
   const std::string rig = dir + "/rig.pbtxt";
   ts::write_text(rig, rig_text);
   config::Scenario scen = config::load_scenario("condition1_nominal.pbtxt");
   scen.set_duration_s(600.0);
   if (real_time) {
+    // A loaded host pauses a real-time plant for 50-100 ms now and then: with
+    // the default 50 T that is "plant lost" before the kill. The reaction time
+    // is loop_watchdog_integration_test.cpp's subject; here 1 s.
+    scen.mutable_supervisor()->mutable_loop_watchdog()->set_plant_lost_periods(kLostPeriods);
+    scen.mutable_supervisor()->mutable_loop_watchdog()->set_filter_lost_periods(kLostPeriods);
     scen.mutable_supervisor()->mutable_miss_policy()->set_tolerated_misses(1'000'000);
     scen.mutable_supervisor()->mutable_miss_policy()->set_escalate_after_misses(1'000'001);
   }
@@ -143,9 +152,17 @@ void kill_restart_and_rejoin(const char* clock) {
       p->stop(std::chrono::milliseconds(5000));
     }
   };
+  // `start` needs a fresh valid request in the step that handles it; a loaded
+  // real-time host may have none at that moment ("no valid valve request
+  // within 1500 us"): the operator tries again, and so does this test.
   auto ctl = [&](const char* command) {
-    const ts::Output o = ts::run({EHSCTL_BIN, "--domain", kDomain, "--rig", rig, command},
-                                 dir + "/ehsctl_" + command + ".log", 30);
+    ts::Output o;
+    for (int attempt = 0; attempt < 5; ++attempt) {
+      o = ts::run({EHSCTL_BIN, "--domain", kDomain, "--rig", rig, command},
+                  dir + "/ehsctl_" + command + ".log", 30);
+      if (o.exit_code == 0 || o.text.find("no valid valve request") == std::string::npos) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
     EXPECT_EQ(o.exit_code, 0) << command << ": " << o.text;
   };
 
@@ -202,21 +219,31 @@ void kill_restart_and_rejoin(const char* clock) {
   const control::ReferenceGenerator reference(scen.reference());
   std::size_t after_start = 0;
   std::size_t applied = 0;
+  std::size_t fresh = 0;
+  std::size_t judged = 0;
   double max_error = 0.0;
   const double t_end = trace.back().t;
   for (const PlantTraceRow& r : trace) {
     if (r.t < t_start + 0.1) continue;
     ++after_start;
-    if (r.fresh && is_request_source(r.source)) ++applied;
+    if (is_request_source(r.source)) {
+      ++applied;
+      if (r.fresh) ++fresh;
+    }
     if (r.t >= t_end - kJudgedS) {
+      ++judged;
       max_error = std::max(max_error, std::fabs(r.truth.x1 - reference.at(r.t).xd));
     }
   }
-  std::printf("%s: new plant started at t=%.3f s, %zu of %zu samples after it commanded, "
-              "max |x1 - xd| over the last %.1f s %.6f m\n",
-              clock, t_start, applied, after_start, kJudgedS, max_error);
+  std::printf("%s: new plant's samples 0..%llu safe before reset; started at t=%.3f s, %zu of "
+              "%zu samples after it commanded (%zu fresh), max |x1 - xd| over the last %.1f s (%zu "
+              "samples) %.2f um\n",
+              clock, static_cast<unsigned long long>(before_reset.last_sample_seq()), t_start,
+              applied, after_start, fresh, kJudgedS, judged, max_error * 1e6);
   ASSERT_GT(after_start, 0u);
+  ASSERT_GT(judged, 0u);
   EXPECT_GE(static_cast<double>(applied), kAppliedShare * static_cast<double>(after_start));
+  EXPECT_GE(static_cast<double>(fresh), kFreshShare * static_cast<double>(after_start));
   EXPECT_LE(max_error, kErrorBoundM);
 }
 
