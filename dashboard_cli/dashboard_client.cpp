@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <random>
+#include <utility>
 #include <thread>
 
 #include "services/timing/wall_clock.h"
@@ -21,12 +22,18 @@ constexpr std::chrono::milliseconds kWaitStep{5};
 // supervisor, or a host clock far ahead of ours) the newest durable status
 // is shown.
 constexpr std::chrono::milliseconds kLiveStatusMax{1000};
+// A command whose ack has not come after this long is sent again, with the
+// same request id (the supervisor executes it once and answers a repeat with
+// the same ack: supervisor/command_log.h). The supervisor answers within a
+// step or kIdleCommandWaitNs (20 ms) on a quiet host; twenty clients at once
+// on two loaded cores took up to a few hundred ms (docs/ehsctl.md).
+constexpr std::chrono::milliseconds kResendAfter{500};
 
 }  // namespace
 
 DashboardClient::DashboardClient(const config::RigConfig& rig, const std::string& qos_file,
-                                 bool loop_topics)
-    : client_("ehsctl@" + std::to_string(static_cast<long long>(getpid()))),
+                                 bool loop_topics, std::string client)
+    : client_(std::move(client)),
       created_ns_(services::wall_clock_ns()),
       dds_(std::make_unique<services::DdsParticipant>(rig, qos_file, "ehsctl")) {
   status_ = dds_->subscribe<msg::SupervisorStatus>(
@@ -84,7 +91,10 @@ bool DashboardClient::wait_for_supervisor(std::chrono::milliseconds timeout) {
       std::lock_guard<std::mutex> lock(mu_);
       if (snap_.status) break;
     }
-    if (std::chrono::steady_clock::now() >= deadline) return false;
+    if (std::chrono::steady_clock::now() >= deadline || supervisor_handshake_stalled()) {
+      missing_ = Missing::kStatus;
+      return false;
+    }
     std::this_thread::sleep_for(kWaitStep);
   }
   // A late joiner first receives the durable history (up to 16 statuses, the
@@ -103,6 +113,13 @@ bool DashboardClient::wait_for_supervisor(std::chrono::milliseconds timeout) {
   return true;
 }
 
+bool DashboardClient::supervisor_handshake_stalled() const {
+  for (const std::string& name : dds_->stalled_handshakes(services::wall_clock_ns())) {
+    if (name == topics::kServiceSupervisor) return true;
+  }
+  return false;
+}
+
 Snapshot DashboardClient::snapshot() const {
   std::lock_guard<std::mutex> lock(mu_);
   return snap_;
@@ -118,9 +135,15 @@ std::optional<msg::ModeAck> DashboardClient::command(msg::ModeCommandKind kind,
     commands_ = dds_->publisher<msg::ModeCommand>(topics::kModeCommand, TopicKind::kCommand);
   }
   if (!wait_for_supervisor(timeout)) return std::nullopt;
-  // The command topic is volatile: only a matched reader gets it.
-  while (commands_->matched_readers() == 0) {
-    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+  // The command topic is volatile: only a matched reader gets it. The ack
+  // reader is matched too, so the ack is sent to this client, not only kept
+  // in the supervisor's durable history (whose depth a burst of other
+  // clients' acks can exceed).
+  while (commands_->matched_readers() == 0 || acks_->matched_writers() == 0) {
+    if (std::chrono::steady_clock::now() >= deadline || supervisor_handshake_stalled()) {
+      missing_ = Missing::kCommandPath;
+      return std::nullopt;
+    }
     std::this_thread::sleep_for(kWaitStep);
   }
   std::random_device rd;
@@ -138,12 +161,24 @@ std::optional<msg::ModeAck> DashboardClient::command(msg::ModeCommandKind kind,
   m.reset_estimates(reset_estimates);
   m.publish_time_ns(services::wall_clock_ns());
   commands_->publish(m);
+  sends_ = 1;
+  missing_ = Missing::kAck;
+  auto resend = std::chrono::steady_clock::now() + kResendAfter;
   while (true) {
     {
       std::lock_guard<std::mutex> lock(mu_);
-      if (ack_) return ack_;
+      if (ack_) {
+        missing_ = Missing::kNothing;
+        return ack_;
+      }
     }
-    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return std::nullopt;
+    if (now >= resend) {
+      commands_->publish(m);  // the same request id: executed once (supervisor/command_log.h)
+      ++sends_;
+      resend = now + kResendAfter;
+    }
     std::this_thread::sleep_for(kWaitStep);
   }
 }

@@ -5,7 +5,8 @@
 //            | estop | reset | switch pid|drc|narc [--reset-estimates] | faults | misses
 //
 // Exit codes: 0 done / accepted, 3 rejected (the reason is printed),
-// 4 no supervisor answered within --timeout, 2 usage or configuration error,
+// 4 no supervisor answered within --timeout (or, secure, its handshake never
+// finished in security.start_attempts fresh participants), 2 usage or configuration error,
 // 1 anything else (the middleware refused).
 
 #include <unistd.h>
@@ -38,6 +39,8 @@ constexpr int kExitUsage = 2;
 constexpr int kExitRejected = 3;
 constexpr int kExitNoSupervisor = 4;
 constexpr std::size_t kTrendLength = 60;
+// ModeCommand.client is a string<64> (idl/ehs_topics.idl); the supervisor echoes at most 63.
+constexpr std::size_t kMaxClientChars = 63;
 // --timeout: from a millisecond (the wait's resolution) to an hour.
 constexpr double kMinTimeoutS = 1e-3;
 constexpr double kMaxTimeoutS = 3600.0;
@@ -59,6 +62,7 @@ struct Options {
   std::string identity;  // the keystore identity (default: operator)
   std::string roles = security::kDefaultRoleTable;
   bool skip_role_check = false;  // tests only: send what the role may not
+  std::string client;  // ModeCommand.client; default ehsctl@PID
 };
 
 // Under DDS-Security, a command the identity's role may not publish is
@@ -82,43 +86,44 @@ void print(const std::string& s) {
   std::fflush(stdout);
 }
 
-void no_supervisor(const Options& o, const config::RigConfig& rig) {
+// Why nothing answered, by what was missing (DashboardClient::Missing).
+void no_supervisor(const Options& o, const config::RigConfig& rig, const DashboardClient& client,
+                   const std::string& cmd) {
+  using Missing = DashboardClient::Missing;
+  switch (client.missing()) {
+    case Missing::kCommandPath:
+      std::fprintf(stderr,
+                   "ehsctl: no supervisor answered within %.3g s on DDS domain %u: its status "
+                   "came, but its command reader or its ack writer never matched this ehsctl; "
+                   "`%s` was not sent\n",
+                   o.timeout_s, rig.domain_id(), cmd.c_str());
+      return;
+    case Missing::kAck:
+      std::fprintf(stderr,
+                   "ehsctl: no supervisor answered within %.3g s on DDS domain %u: `%s` was sent "
+                   "(%d time(s), one request id) but no ack came; it may have been executed: "
+                   "check `ehsctl status` before sending it again\n",
+                   o.timeout_s, rig.domain_id(), cmd.c_str(), client.sends());
+      return;
+    case Missing::kNothing:
+    case Missing::kStatus:
+      break;
+  }
   std::fprintf(stderr,
                "ehsctl: no supervisor answered within %.3g s on DDS domain %u "
-               "(is ehs-supervisor running with the same --domain and --rig?)\n",
-               o.timeout_s, rig.domain_id());
+               "(is ehs-supervisor running with the same --domain and --rig?); DDS endpoints: %s\n",
+               o.timeout_s, rig.domain_id(), client.discovery_summary().c_str());
 }
 
 std::chrono::milliseconds timeout_of(const Options& o) {
   return std::chrono::milliseconds(static_cast<long long>(o.timeout_s * 1e3));
 }
 
-int run(const std::string& cmd, const Options& o) {
-  config::RigConfig rig = services::load_rig_config(config::resolve_config_path(o.rig));
-  if (o.domain >= 0) {
-    rig.set_domain_id(static_cast<std::uint32_t>(o.domain));
-    services::validate_rig_config(rig, "--domain");
-  }
-  if (!o.qos.empty()) rig.set_qos_profile_file(o.qos);
-  if (!o.keystore.empty()) {
-    rig.mutable_security()->set_enabled(true);
-    rig.mutable_security()->set_keystore(o.keystore);
-  }
-  if (!o.identity.empty()) rig.mutable_security()->set_identity(o.identity);
-  // Before joining the domain: the material (file and reason) and the role.
-  if (rig.security().enabled()) services::check_security_material(rig, "ehsctl");
-  const bool is_command = cmd != "status" && cmd != "watch" && cmd != "faults" && cmd != "misses";
-  if (is_command && !command_allowed(cmd, o, rig)) return kExitRejected;
-  const std::string qos_file = config::resolve_config_path(rig.qos_profile_file());
-  if (access(qos_file.c_str(), R_OK) != 0) {
-    throw config::ConfigError(qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
-  }
-  // Loaded (and checked) before joining the domain.
-  const config::ControllerConfig controller =
-      o.scenario.empty() ? config::ControllerConfig() : config::load_scenario(o.scenario).controller();
-  DashboardClient client(rig, qos_file, cmd == "watch");
+// One attempt with one participant: the exit code, or kExitNoSupervisor
+// (nothing printed: the caller says why).
+int operate(DashboardClient& client, const std::string& cmd, const Options& o,
+            const config::ControllerConfig& controller) {
   const auto timeout = timeout_of(o);
-
   // The mode commands by their names in supervisor/mode.h (values of ModeCommandKind).
   if (const auto kind = supervisor::parse_command_kind(cmd)) {
     const auto wire_kind = static_cast<msg::ModeCommandKind>(*kind);
@@ -129,18 +134,12 @@ int run(const std::string& cmd, const Options& o) {
       what += " " + o.law + (o.reset_estimates ? " --reset-estimates" : "");
     }
     const auto ack = client.command(wire_kind, law, o.reset_estimates, timeout);
-    if (!ack) {
-      no_supervisor(o, rig);
-      return kExitNoSupervisor;
-    }
+    if (!ack) return kExitNoSupervisor;
     print(o.json ? ack_json(what, *ack) + "\n" : ack_text(what, *ack));
     return ack->accepted() ? kExitOk : kExitRejected;
   }
 
-  if (!client.wait_for_supervisor(timeout)) {
-    no_supervisor(o, rig);
-    return kExitNoSupervisor;
-  }
+  if (!client.wait_for_supervisor(timeout)) return kExitNoSupervisor;
   if (cmd == "status") {
     const Snapshot s = client.snapshot();
     print(o.json ? status_json(*s.status) + "\n" : status_text(*s.status));
@@ -173,6 +172,64 @@ int run(const std::string& cmd, const Options& o) {
   return kExitOk;
 }
 
+int run(const std::string& cmd, const Options& o) {
+  config::RigConfig rig = services::load_rig_config(config::resolve_config_path(o.rig));
+  if (o.domain >= 0) {
+    rig.set_domain_id(static_cast<std::uint32_t>(o.domain));
+    services::validate_rig_config(rig, "--domain");
+  }
+  if (!o.qos.empty()) rig.set_qos_profile_file(o.qos);
+  rig.set_transport(rig.ehsctl_transport());  // ehs_rig.proto, ehsctl_transport
+  if (!o.keystore.empty()) {
+    rig.mutable_security()->set_enabled(true);
+    rig.mutable_security()->set_keystore(o.keystore);
+  }
+  if (!o.identity.empty()) rig.mutable_security()->set_identity(o.identity);
+  // Before joining the domain: the material (file and reason) and the role.
+  if (rig.security().enabled()) services::check_security_material(rig, "ehsctl");
+  const bool is_command = cmd != "status" && cmd != "watch" && cmd != "faults" && cmd != "misses";
+  if (is_command && !command_allowed(cmd, o, rig)) return kExitRejected;
+  const std::string qos_file = config::resolve_config_path(rig.qos_profile_file());
+  if (access(qos_file.c_str(), R_OK) != 0) {
+    throw config::ConfigError(qos_file, 0, "qos_profile_file", "cannot read the QoS profile file");
+  }
+  // Loaded (and checked) before joining the domain.
+  const config::ControllerConfig controller =
+      o.scenario.empty() ? config::ControllerConfig() : config::load_scenario(o.scenario).controller();
+  // Under DDS-Security a handshake with the supervisor that never finishes
+  // (Fast DDS 2.9.1, docs/security.md "Known limits") is met as the services
+  // meet it: a fresh participant, up to security.start_attempts in all.
+  const std::uint32_t attempts = rig.security().enabled() ? rig.security().start_attempts() : 1;
+  for (std::uint32_t attempt = 1;; ++attempt) {
+    {
+      DashboardClient client(rig, qos_file, cmd == "watch",
+                             o.client.empty()
+                                 ? "ehsctl@" + std::to_string(static_cast<long long>(getpid()))
+                                 : o.client);
+      const int rc = operate(client, cmd, o, controller);
+      if (rc != kExitNoSupervisor) return rc;
+      if (!client.supervisor_handshake_stalled()) {
+        no_supervisor(o, rig, client, cmd);
+        return kExitNoSupervisor;
+      }
+    }
+    if (attempt >= attempts) {
+      std::fprintf(stderr,
+                   "ehsctl: no supervisor answered: the DDS-Security handshake with %s never "
+                   "finished in %u attempt(s) of %.3g s (Fast DDS 2.9.1's handshake race, "
+                   "docs/security.md \"Known limits\"; security.start_attempts in the rig file)\n",
+                   services::topics::kServiceSupervisor, attempts,
+                   rig.security().handshake_timeout_s());
+      return kExitNoSupervisor;
+    }
+    std::fprintf(stderr,
+                 "ehsctl: the DDS-Security handshake with %s did not finish within %.3g s; "
+                 "joining again with a fresh participant (attempt %u of %u)\n",
+                 services::topics::kServiceSupervisor, rig.security().handshake_timeout_s(),
+                 attempt + 1, attempts);
+  }
+}
+
 }  // namespace
 }  // namespace ehs::dashboard
 
@@ -193,6 +250,15 @@ int main(int argc, char** argv) {
   // Tests only (tests/security): skip the local role check to show that the
   // rig itself refuses the command. Hidden from --help.
   app.add_flag("--test-skip-role-check", o.skip_role_check)->group("");
+  app.add_option("--client", o.client,
+                 "Name the commands carry into the fault history (default ehsctl@PID)")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            return s.empty() || s.size() > ehs::dashboard::kMaxClientChars
+                       ? "1 to " + std::to_string(ehs::dashboard::kMaxClientChars) + " characters"
+                       : std::string();
+          },
+          "NAME"));
   app.add_flag("--json", o.json, "Print JSON (one object per line) for scripts");
   app.add_option("--timeout", o.timeout_s, "Seconds to wait for the supervisor")
       ->capture_default_str()

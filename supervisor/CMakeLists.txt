@@ -6,6 +6,8 @@ add_library(ehs_supervisor STATIC
   fallback_position_hold.cpp
   loop_watchdog.cpp
   measurement_monitor.cpp
+  command_log.cpp
+  command_sender.cpp
   command_source.cpp
   mode.cpp
   mode_machine.cpp

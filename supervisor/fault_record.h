@@ -1,8 +1,11 @@
 #pragma once
-// Why a latched mode (FAULT, ESTOP) was entered, and when.
+// Why a latched mode (FAULT, ESTOP) was entered, when, and (a command's
+// latch: estop) who sent the command.
 
 #include <cstdint>
 #include <string>
+
+#include "supervisor/command_sender.h"
 
 namespace ehs::supervisor {
 
@@ -19,6 +22,7 @@ struct FaultRecord {
   FaultCause cause = FaultCause::kEmergencyStop;
   double t = 0.0;        // supervisor time at which it latched, s
   std::string detail;    // "controller lost at t=12.345 s"
+  CommandSender sender;  // the command that latched it (estop); empty for a condition
 };
 
 }  // namespace ehs::supervisor

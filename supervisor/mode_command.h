@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "supervisor/command_sender.h"
 #include "supervisor/mode.h"
 
 namespace ehs::supervisor {
@@ -13,6 +14,7 @@ struct ModeCommand {
   std::uint64_t request_id = 0;  // chosen by the client, echoed in the ack
   CommandKind kind = CommandKind::kStop;
   std::string law;               // for kSwitchLaw: "pid", "drc", "narc"
+  CommandSender sender;          // into the fault record of a latch it causes
 };
 
 struct CommandAck {

@@ -162,7 +162,8 @@ std::string apply(MachineState& s, MachineEffects& out, std::size_t index, Event
       break;
     case Action::kLatchFault:
     case Action::kLatchEstop: {
-      const FaultRecord record{cause_of(event, in), in.t, what};
+      const FaultRecord record{cause_of(event, in), in.t, what,
+                               cmd != nullptr ? cmd->sender : CommandSender{}};
       s.latched = record;
       out.new_fault = record;
       s.mode_reason = what;

@@ -66,7 +66,7 @@ void RigSupervisor::take_first_request(const Request& request, double t,
     sup_.auto_run(request_law_, RunJoin{first_sample_t_.value_or(t), timing_.join_window_s});
   } else if (!command && request_law_ != sup_.state().active_law) {
     // Operated: the law the controller runs is the active one (not acknowledged).
-    command = ModeCommand{0, CommandKind::kSwitchLaw, request_law_};
+    command = ModeCommand{0, CommandKind::kSwitchLaw, request_law_, {}};
   }
   phase_ = next_phase(phase_, RigEvent::kFirstRequest);
 }
@@ -85,7 +85,7 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   std::optional<Queued> in_flight;
   if (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].seq <= sample.stamp.seq) {
     const RigScheduledSwitch& sw = scheduled_[next_scheduled_++];
-    in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law}, "scenario",
+    in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law, CommandSender{"scenario", ""}},
                        !sw.keep_estimates};
     in.command = in_flight->command;
   } else if (!queued_.empty()) {
@@ -104,10 +104,10 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   bool changed = out.mode != before;
   if (out.new_fault) {
     std::string line = time_text(out.new_fault->t) + ": " + with_verdict(*out.new_fault);
-    // A fault an operator's command latched names who sent it.
-    if (out.new_fault->cause == FaultCause::kEmergencyStop && in_flight &&
-        !in_flight->client.empty()) {
-      line += " (command from " + in_flight->client + ")";
+    // A fault an operator's command latched names who sent it: the client
+    // it claims to be and the participant it came from.
+    if (!out.new_fault->sender.empty()) {
+      line += " (command from " + describe(out.new_fault->sender) + ")";
     }
     fault_history_.push_back(line);
     if (fault_history_.size() > kFaultHistoryLength) fault_history_.pop_front();
@@ -126,7 +126,11 @@ void RigSupervisor::handled(const Queued& q, const CommandAck& ack, std::int64_t
     ++law_switches_;
     reset_estimates_ = q.reset_estimates;
   }
-  out_.ack(RigAck{ack.request_id, q.client, ack.accepted, ack.reason, ack.mode_after}, now_ns);
+  seen_commands_.answered(q.command.sender.client, ack.request_id,
+                          LoggedAck{ack.accepted, ack.reason, ack.mode_after});
+  out_.ack(RigAck{ack.request_id, q.command.sender.client, ack.accepted, ack.reason,
+                  ack.mode_after},
+           now_ns);
 }
 
 void RigSupervisor::step_and_answer(const Sensor& sample, const std::optional<Request>& request,
@@ -247,17 +251,27 @@ void RigSupervisor::loop_verdict(std::int64_t now_ns) {
 }
 
 void RigSupervisor::on_command(const RigCommand& c, std::int64_t now_ns) {
+  switch (seen_commands_.arrived(c.client, c.request_id)) {
+    case CommandLog::Seen::kNew: break;
+    case CommandLog::Seen::kQueued: return;  // a re-send: it will be answered once
+    case CommandLog::Seen::kAnswered: {      // a re-send whose ack was lost: the same ack
+      const LoggedAck a = *seen_commands_.answer(c.client, c.request_id);
+      out_.ack(RigAck{c.request_id, c.client, a.accepted, a.reason, a.mode_after}, now_ns);
+      return;
+    }
+  }
   if (c.kind >= static_cast<std::uint32_t>(kCommandKindCount)) {
-    out_.ack(RigAck{c.request_id, c.client, false,
-                    "unknown command kind " + std::to_string(c.kind) +
-                        " (expected arm, start, hold, stop, estop, reset or switch)",
-                    sup_.mode()},
-             now_ns);
+    const LoggedAck a{false,
+                      "unknown command kind " + std::to_string(c.kind) +
+                          " (expected arm, start, hold, stop, estop, reset or switch)",
+                      sup_.mode()};
+    seen_commands_.answered(c.client, c.request_id, a);
+    out_.ack(RigAck{c.request_id, c.client, a.accepted, a.reason, a.mode_after}, now_ns);
     return;
   }
-  queued_.push_back(
-      Queued{ModeCommand{c.request_id, static_cast<CommandKind>(c.kind), c.law}, c.client,
-             c.reset_estimates});
+  queued_.push_back(Queued{ModeCommand{c.request_id, static_cast<CommandKind>(c.kind), c.law,
+                                       CommandSender{c.client, c.participant}},
+                           c.reset_estimates});
 }
 
 void RigSupervisor::schedule_switches(std::vector<RigScheduledSwitch> schedule) {

@@ -29,7 +29,9 @@
 //     whose law becomes the active one (a switch that is not acknowledged).
 //   stop(): any phase -> kStopped: 0 mA answers every new sample, nothing steps.
 // Mode commands are queued; each is handled by the next step (or by poll()
-// when no sample has been stepped for kIdleCommandWaitNs).
+// when no sample has been stepped for kIdleCommandWaitNs). A command seen
+// before (same client and request id: a client's re-send) is not queued
+// again: a queued one is dropped, an answered one gets its ack again.
 
 #include <cstdint>
 #include <deque>
@@ -39,6 +41,7 @@
 
 #include "idl/ehs_supervisor.pb.h"
 #include "plant_sim/sensor_sample.h"
+#include "supervisor/command_log.h"
 #include "supervisor/loop_watchdog.h"
 #include "supervisor/run_join.h"
 #include "supervisor/supervisor.h"
@@ -99,6 +102,8 @@ struct RigCommand {
   std::string law;
   std::string client;
   bool reset_estimates = false;
+  // The participant it came from, as the node describes it (command_sender.h).
+  std::string participant;
 };
 
 // A scenario's scheduled law switch (controller/law_schedule.h): the step of
@@ -172,6 +177,10 @@ class RigSupervisor {
   // then poll() steps without one (a lockstep plant that waits, a paused rig).
   static constexpr std::int64_t kIdleCommandWaitNs = 20'000'000;
   static constexpr std::size_t kFaultHistoryLength = 8;
+  // Commands remembered for de-duplication (command_log.h): a repeat comes
+  // within ehsctl's --timeout of the first send, and far fewer commands than
+  // this arrive in that time (issue 11 measured 20 clients at once).
+  static constexpr std::size_t kRememberedCommands = 256;
 
   // default_law: the controller's law when its first request names none known.
   // Throws as Supervisor's constructor does.
@@ -218,8 +227,7 @@ class RigSupervisor {
 
  private:
   struct Queued {
-    ModeCommand command;
-    std::string client;
+    ModeCommand command;  // with its sender
     bool reset_estimates = false;
   };
   struct Sensor {
@@ -270,6 +278,7 @@ class RigSupervisor {
   CommandSource last_source_ = CommandSource::kIdle;
   std::uint32_t consecutive_misses_ = 0;
   std::deque<Queued> queued_;
+  CommandLog seen_commands_{kRememberedCommands};
   std::vector<RigScheduledSwitch> scheduled_;
   std::size_t next_scheduled_ = 0;
   std::string request_law_;

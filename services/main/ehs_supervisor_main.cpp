@@ -75,9 +75,11 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
         node.on_request(m, from, now);
       },
       req_ev);
-  auto mode_commands = dds.subscribe<msg::ModeCommand>(
+  auto mode_commands = dds.subscribe_from<msg::ModeCommand>(
       topics::kModeCommand, TopicKind::kCommand,
-      [&node](const msg::ModeCommand& m, std::int64_t now) { node.on_command(m, now); });
+      [&node](const msg::ModeCommand& m, const SampleOrigin& from, std::int64_t now) {
+        node.on_command(m, from, now);
+      });
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*sensors);
   cut_off.input(*requests);

@@ -210,10 +210,15 @@ void SupervisorNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
 }
 
 void SupervisorNode::on_command(const msg::ModeCommand& m, std::int64_t now_ns) {
+  on_command(m, SampleOrigin{}, now_ns);
+}
+
+void SupervisorNode::on_command(const msg::ModeCommand& m, const SampleOrigin& from,
+                                std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   rig_.on_command(supervisor::RigCommand{m.request_id(), static_cast<std::uint32_t>(m.command()),
                                          std::string(law_name(m.law())), m.client().to_string(),
-                                         m.reset_estimates()},
+                                         m.reset_estimates(), origin_text(from)},
                   now_ns);
 }
 

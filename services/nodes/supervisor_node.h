@@ -44,6 +44,8 @@ class SupervisorNode : private supervisor::RigOutputs {
   void on_filtered(const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now_ns);
   void on_filtered_writer_gone(const WriterId& w, std::int64_t now_ns);
   void on_command(const msg::ModeCommand& m, std::int64_t now_ns);
+  // From the DDS reader: the sending participant goes into the fault history.
+  void on_command(const msg::ModeCommand& m, const SampleOrigin& from, std::int64_t now_ns);
   void on_request_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns);
   void on_request_deadline(std::uint64_t total, std::int64_t now_ns);
   // RigSupervisor::poll: the loop watchdog (plant, filter lost), the lockstep

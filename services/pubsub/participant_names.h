@@ -17,6 +17,7 @@
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/rtps/common/Token.h>
 
 #include "services/pubsub/handshake_watch.h"
 #include "services/timing/sample_origin.h"
@@ -35,6 +36,10 @@ class ParticipantNames : public eprosima::fastdds::dds::DomainParticipantListene
         info.status == Status::CHANGED_QOS_PARTICIPANT) {
       const std::string name = info.info.m_participantName.to_string();
       names_[p] = name;
+      // PKI-DH identity tokens carry the certificate's subject (DDS-Security 1.1, 9.3.2.1).
+      const std::string* subject = eprosima::fastrtps::rtps::DataHolderHelper::find_property_value(
+          info.info.identity_token_, kSubjectProperty);
+      if (subject != nullptr) subjects_[p] = *subject;
       // A secure participant announces an identity token; only those take
       // part in a DDS-Security handshake.
       handshakes_.discovered(p, name, !info.info.identity_token_.is_nil(), wall_clock_ns());
@@ -81,6 +86,8 @@ class ParticipantNames : public eprosima::fastdds::dds::DomainParticipantListene
     std::lock_guard<std::mutex> lock(mu_);
     const auto it = names_.find(p);
     if (it != names_.end()) o.participant = it->second;
+    const auto sub = subjects_.find(p);
+    if (sub != subjects_.end()) o.identity = sub->second;
     return o;
   }
 
@@ -97,8 +104,10 @@ class ParticipantNames : public eprosima::fastdds::dds::DomainParticipantListene
     std::copy(std::begin(g.value), std::end(g.value), p.begin());
     return p;
   }
+  static constexpr const char* kSubjectProperty = "dds.cert.sn";
   mutable std::mutex mu_;
   std::map<Prefix, std::string> names_;
+  std::map<Prefix, std::string> subjects_;  // secure participants: certificate subject
   HandshakeWatch handshakes_;
 };
 

@@ -15,6 +15,13 @@ std::string participant_prefix_text(const WriterId& w) {
   return s;
 }
 
+std::string origin_text(const SampleOrigin& o) {
+  if (!o.known) return "";
+  std::string who = o.participant.empty() ? std::string("unnamed") : o.participant;
+  if (!o.identity.empty()) who += ", identity " + o.identity;
+  return participant_prefix_text(o.writer) + " (" + who + ")";
+}
+
 WriterPairing::WriterPairing(std::string topic, std::string producer)
     : topic_(std::move(topic)), producer_(std::move(producer)) {}
 

@@ -1,8 +1,9 @@
 // ehsctl through its real command line against the four real services
 // (operated lockstep rig: supervisor_auto_run false), and the fault tests
 // that need separate processes: a SIGSTOPped controller, NaN requests.
-// Domains 200-209 (one per test; Fast DDS allows ids up to 232).
+// Domains 200-209, 218 and 219 (one per test; Fast DDS allows ids up to 232).
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -137,6 +138,88 @@ TEST(Ehsctl, DrivesTheRigThroughItsCommandLine) {
   o = ctl({"status"});
   EXPECT_TRUE(has(o, "mode:        RUNNING")) << o.text;
   EXPECT_TRUE(rig.plant->running()) << "the scenario must outlast the test";
+}
+
+// The number after `"key":` in a JSON line, or -1.
+long json_number(const std::string& text, const std::string& key) {
+  const std::string k = "\"" + key + "\":";
+  const auto at = text.find(k);
+  return at == std::string::npos ? -1 : std::strtol(text.c_str() + at + k.size(), nullptr, 10);
+}
+
+// Issue 11, point 5: 20 ehsctl at once lost commands (4 of 20 said "no
+// supervisor answered" and their commands never ran: the burst of acks
+// overran the ack topic's history, docs/ehsctl.md "Concurrent commands").
+// Now 20 switches and 20 status at once all answer, and each switch runs
+// exactly once (law_switches grows by 20, not more: a re-sent command is
+// de-duplicated by the supervisor).
+TEST(Ehsctl, TwentyConcurrentCommandsAreAllAnsweredAndEachRunsOnce) {
+  constexpr int kClients = 20;
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "218", "supervisor_auto_run: false\n", 600.0, "narc");
+  Ctl ctl{tmp.path, "218", rig.rig};
+  ASSERT_EQ(ctl({"status"}).exit_code, 0);
+  const long before = json_number(ctl({"--json", "status"}).text, "law_switches");
+  ASSERT_GE(before, 0);
+  std::vector<std::unique_ptr<ChildProcess>> clients;
+  std::vector<std::string> logs;
+  for (int i = 0; i < 2 * kClients; ++i) {
+    const bool is_switch = i % 2 == 0;
+    logs.push_back(tmp.path + "/burst" + std::to_string(i) + ".log");
+    std::vector<std::string> argv = {EHSCTL_BIN, "--domain", "218", "--rig", rig.rig,
+                                     "--timeout", "20"};
+    if (is_switch) {
+      argv.insert(argv.end(), {"switch", "narc"});
+    } else {
+      argv.push_back("status");
+    }
+    clients.push_back(std::make_unique<ChildProcess>("ehsctl", argv, logs.back()));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  for (auto& c : clients) {
+    while (!c->poll() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  int answered = 0;
+  for (std::size_t i = 0; i < clients.size(); ++i) {
+    ASSERT_TRUE(clients[i]->poll()) << "still running: " << logs[i];
+    const bool ok = WIFEXITED(clients[i]->status()) && WEXITSTATUS(clients[i]->status()) == 0;
+    EXPECT_TRUE(ok) << ts::read_text(logs[i]);
+    const std::string text = ts::read_text(logs[i]);
+    EXPECT_EQ(text.find("no supervisor answered"), std::string::npos) << text;
+    if (ok) ++answered;
+  }
+  EXPECT_EQ(answered, 2 * kClients);
+  const long after = json_number(ctl({"--json", "status"}).text, "law_switches");
+  EXPECT_EQ(after - before, kClients) << "each switch runs exactly once";
+}
+
+// Issue 11, point 5: the fault history of an estop names its sender: the
+// client name it carried (--client) and the participant it came from (GUID
+// prefix and name, from SampleInfo and discovery), in `ehsctl faults` (text
+// and JSON) and so in the status the recorder records.
+TEST(Ehsctl, FaultHistoryOfAnEstopNamesItsClientAndParticipant) {
+  const ts::ScopedDir tmp;
+  Services rig(tmp.path, "219", "supervisor_auto_run: false\n", 600.0, "narc");
+  Ctl ctl{tmp.path, "219", rig.rig};
+  ASSERT_EQ(ctl({"status"}).exit_code, 0);
+  ts::Output o = ctl({"--client", "night-shift-op", "estop"});
+  ASSERT_EQ(o.exit_code, 0) << o.text;
+  o = ctl({"faults"});
+  EXPECT_EQ(o.exit_code, 0) << o.text;
+  EXPECT_TRUE(has(o, "emergency stop")) << o.text;
+  EXPECT_TRUE(has(o, "(command from night-shift-op, participant ")) << o.text;
+  const auto at = o.text.find("participant ");
+  ASSERT_NE(at, std::string::npos);
+  // "01.0f.xx.xx.xx.xx.xx.xx.xx.xx.xx.xx (ehsctl)": 12 bytes of GUID prefix, then the name.
+  const std::string who = o.text.substr(at + 12, 35 + 9);
+  EXPECT_EQ(who.size(), 44u) << o.text;
+  EXPECT_EQ(who.substr(35), " (ehsctl)") << o.text;
+  for (std::size_t i = 2; i < 35; i += 3) EXPECT_EQ(who[i], '.') << who;
+  o = ctl({"--json", "faults"});
+  EXPECT_TRUE(has(o, "(command from night-shift-op, participant ")) << o.text;
+  EXPECT_EQ(ctl({"--client", std::string(64, 'x'), "estop"}).exit_code, 2) << "longer than the IDL's string<64>";
 }
 
 TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {

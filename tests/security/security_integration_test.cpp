@@ -348,6 +348,41 @@ TEST_F(SecureRig, AStalledHandshakeWithARigProcessStartsTheRigAgain) {
   }
 }
 
+// ehsctl under the same race (docs/ehsctl.md, "On a secure rig"): the
+// stand-in above, named ehs-supervisor, and no real supervisor. ehsctl sees
+// the handshake with "ehs-supervisor" stall, joins again with a fresh
+// participant (security.start_attempts in all) and says so; without this it
+// waited its whole --timeout and said only "no supervisor answered".
+TEST_F(SecureRig, EhsctlJoinsAgainWhenItsHandshakeWithTheSupervisorStalls) {
+  const ts::ScopedDir tmp;
+  const int domain = 191;
+  const std::string rig = tmp.path + "/rig.pbtxt";
+  ts::write_text(rig,
+                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
+                 "security { handshake_timeout_s: 1.5 start_attempts: 2 }\n");
+  std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
+  args.insert(args.end(), {"--name", "ehs-supervisor"});
+  Intruder peer("ehs-supervisor", domain, args, tmp.path);
+  peer.wait_running();
+  const auto t0 = std::chrono::steady_clock::now();
+  const ts::Output o =
+      ts::run({EHSCTL_BIN, "--domain", std::to_string(domain), "--rig", rig, "--keystore",
+               rig_ks(), "--identity", "op", "--timeout", "30", "status"},
+              tmp.path + "/ehsctl.log", 60);
+  const double took_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(o.exit_code, 4) << o.text;
+  EXPECT_NE(o.text.find("the DDS-Security handshake with ehs-supervisor did not finish within "
+                        "1.5 s; joining again with a fresh participant (attempt 2 of 2)"),
+            std::string::npos)
+      << o.text;
+  EXPECT_NE(o.text.find("the DDS-Security handshake with ehs-supervisor never finished in 2 "
+                        "attempt(s)"),
+            std::string::npos)
+      << o.text;
+  EXPECT_LT(took_s, 25.0) << "gave up on the stall, not at --timeout";
+  peer.report();
+}
+
 // Test 5: bad material is refused before joining, with the file and the reason.
 TEST_F(SecureRig, BadMaterialRefusesToStartNamingFileAndReason) {
   const ts::ScopedDir tmp;
@@ -440,6 +475,11 @@ TEST_F(SecureRig, EhsctlObserverCannotCommandTheSupervisor) {
   const ts::Output after = ctl("watcher", {"--json", "status"});
   EXPECT_NE(after.text.find("\"commands_accepted\":1,"), std::string::npos) << after.text;
   EXPECT_NE(after.text.find("\"mode\":\"ESTOP\""), std::string::npos) << after.text;
+  // The fault history names the sender by the identity it authenticated
+  // with (the certificate subject of its identity token), not only its claim.
+  const ts::Output faults = ctl("watcher", {"faults"});
+  EXPECT_NE(faults.text.find("(ehsctl, identity "), std::string::npos) << faults.text;
+  EXPECT_NE(faults.text.find("CN=op"), std::string::npos) << faults.text;
   for (auto& s : services) s->stop(std::chrono::milliseconds(3000));
 }
 

@@ -207,7 +207,7 @@ struct Rig {
     return -1;
   }
   void command(CommandKind kind) {
-    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false}, now);
+    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false, ""}, now);
   }
   Outputs out;
   RigSupervisor rig;

@@ -71,7 +71,7 @@ class RigScript {
 
   void command(CommandKind kind, std::string law = {}) {
     rig.on_command(RigCommand{next_id++, static_cast<std::uint32_t>(kind), std::move(law), "test",
-                              false},
+                              false, ""},
                    now);
   }
 
@@ -319,23 +319,91 @@ TEST(RigSupervisor, QueuedCommandIsHandledByAnIdleStepWhenNoSampleComes) {
   EXPECT_EQ(s.out.commands.size(), 1u);  // the same sample again: no new answer
 }
 
-// Issue 11: the fault history of an estop names its sender (the command's
-// client), so a foreign estop is traceable.
-TEST(RigSupervisor, EstopInTheFaultHistoryNamesItsSender) {
+// Issue 11: the fault history of an estop names its sender, the client it
+// claims to be and the participant it came from (the node's text from
+// SampleInfo and discovery), so a foreign estop is traceable.
+TEST(RigSupervisor, EstopInTheFaultHistoryNamesItsClientAndParticipant) {
   RigScript s;
   s.answered(0, 1.0);
   s.rig.on_command(RigCommand{9, static_cast<std::uint32_t>(CommandKind::kEstop), "",
-                              "ehsctl@4242", false},
+                              "ehsctl@4242", false,
+                              "01.0f.a3.5e.c2.11.00.00.01.00.00.00 (ehsctl)"},
                    s.now);
   s.answered(1, 1.0);
   EXPECT_EQ(s.rig.mode(), Mode::kEstop);
-  EXPECT_NE(s.rig.status().fault_history.find("(command from ehsctl@4242)"), std::string::npos)
+  EXPECT_NE(s.rig.status().fault_history.find(
+                "(command from ehsctl@4242, participant 01.0f.a3.5e.c2.11.00.00.01.00.00.00 "
+                "(ehsctl))"),
+            std::string::npos)
       << s.rig.status().fault_history;
+}
+
+// A command with no client name from an unknown participant still says so.
+TEST(RigSupervisor, EstopFromAnUnnamedSenderSaysWhatIsUnknown) {
+  RigScript s;
+  s.answered(0, 1.0);
+  s.rig.on_command(RigCommand{9, static_cast<std::uint32_t>(CommandKind::kEstop), "", "", false,
+                              "01.0f.00.00.00.00.00.00.00.00.00.07 (intruder)"},
+                   s.now);
+  s.answered(1, 1.0);
+  EXPECT_NE(s.rig.status().fault_history.find(
+                "(command from unnamed client, participant 01.0f.00.00.00.00.00.00.00.00.00.07 "
+                "(intruder))"),
+            std::string::npos)
+      << s.rig.status().fault_history;
+}
+
+// Issue 11, point 5: ehsctl re-sends a command whose ack did not come, with
+// the same request id. The supervisor executes it once: a repeat while it is
+// queued is dropped, a repeat after it was answered gets the same ack again
+// (the first ack was lost), and the switch is counted once.
+TEST(RigSupervisor, ARepeatedCommandRunsOnceAndARepeatAfterItsAckGetsTheSameAck) {
+  RigScript s(RigStart::kOperated);
+  s.answered(0, 0.0);
+  const RigCommand sw{77, static_cast<std::uint32_t>(CommandKind::kSwitchLaw), "pid", "ehsctl@9",
+                      false, ""};
+  s.rig.on_command(sw, s.now);
+  s.rig.on_command(sw, s.now);  // re-sent before the step: dropped
+  s.answered(1, 0.0);
+  s.answered(2, 0.0);
+  ASSERT_EQ(s.out.acks.size(), 1u);
+  EXPECT_TRUE(s.out.acks[0].accepted);
+  EXPECT_EQ(s.rig.status().law_switches, 1u);
+  s.rig.on_command(sw, s.now);  // re-sent after the ack: the same ack, nothing executed
+  ASSERT_EQ(s.out.acks.size(), 2u);
+  EXPECT_EQ(s.out.acks[1].request_id, 77u);
+  EXPECT_EQ(s.out.acks[1].client, "ehsctl@9");
+  EXPECT_EQ(s.out.acks[1].reason, s.out.acks[0].reason);
+  EXPECT_EQ(s.out.acks[1].mode_after, s.out.acks[0].mode_after);
+  s.answered(3, 0.0);
+  EXPECT_EQ(s.out.acks.size(), 2u);
+  EXPECT_EQ(s.rig.status().law_switches, 1u);
+  // The same request id from another client is another command.
+  s.rig.on_command(RigCommand{77, static_cast<std::uint32_t>(CommandKind::kSwitchLaw), "drc",
+                              "ehsctl@10", false, ""},
+                   s.now);
+  s.answered(4, 0.0);
+  ASSERT_EQ(s.out.acks.size(), 3u);
+  EXPECT_EQ(s.rig.status().law_switches, 2u);
+}
+
+TEST(CommandLog, ForgetsTheOldestBeyondItsCapacity) {
+  CommandLog log(2);
+  EXPECT_EQ(log.arrived("a", 1), CommandLog::Seen::kNew);
+  EXPECT_EQ(log.arrived("a", 1), CommandLog::Seen::kQueued);
+  log.answered("a", 1, LoggedAck{true, "ok", Mode::kArmed});
+  EXPECT_EQ(log.arrived("a", 1), CommandLog::Seen::kAnswered);
+  EXPECT_EQ(log.answer("a", 1)->reason, "ok");
+  EXPECT_EQ(log.arrived("b", 1), CommandLog::Seen::kNew);
+  EXPECT_EQ(log.arrived("c", 1), CommandLog::Seen::kNew);
+  EXPECT_EQ(log.arrived("a", 1), CommandLog::Seen::kNew);  // forgotten
+  EXPECT_EQ(log.arrived("x", 0), CommandLog::Seen::kNew);
+  EXPECT_EQ(log.arrived("x", 0), CommandLog::Seen::kNew);  // id 0: never remembered
 }
 
 TEST(RigSupervisor, UnknownCommandKindIsRejectedByName) {
   RigScript s(RigStart::kOperated);
-  s.rig.on_command(RigCommand{7, 42, "", "ehsctl", false}, s.now);
+  s.rig.on_command(RigCommand{7, 42, "", "ehsctl", false, ""}, s.now);
   ASSERT_EQ(s.out.acks.size(), 1u);
   EXPECT_FALSE(s.out.acks[0].accepted);
   EXPECT_EQ(s.out.acks[0].request_id, 7u);

@@ -101,12 +101,12 @@ TEST(SupervisorConfig, AConfiguredLawListRestrictsSwitching) {
   SupervisorInput in;
   plant::SensorSample m;
   in.measurement = m;
-  in.command = ModeCommand{1, CommandKind::kSwitchLaw, "drc"};
+  in.command = ModeCommand{1, CommandKind::kSwitchLaw, "drc", {}};
   auto out = s.step(in);
   EXPECT_FALSE(out.ack->accepted);
   EXPECT_EQ(out.ack->reason, "cannot switch to 'drc': unknown law (known: pid, narc)");
   in.t = 0.001;
-  in.command = ModeCommand{2, CommandKind::kSwitchLaw, "pid"};
+  in.command = ModeCommand{2, CommandKind::kSwitchLaw, "pid", {}};
   out = s.step(in);
   EXPECT_TRUE(out.ack->accepted);
   EXPECT_EQ(out.active_law, "pid");

@@ -56,7 +56,7 @@ void run_random(const config::SupervisorConfig& config, double limit, std::uint6
                                 uni(rng) < 0.9 ? t : t + wild(rng, 0.01)};
     }
     if (uni(rng) < 0.05) {
-      in.command = ModeCommand{++id, static_cast<CommandKind>(kind(rng)), laws[i % 4]};
+      in.command = ModeCommand{++id, static_cast<CommandKind>(kind(rng)), laws[i % 4], {}};
     }
     in.controller_alive = uni(rng) < 0.98;
 

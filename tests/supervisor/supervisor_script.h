@@ -49,7 +49,7 @@ class SupervisorScript {
   }
 
   SupervisorOutput command(CommandKind kind, std::optional<double> u = 0.0, std::string law = {}) {
-    return sample(u, ModeCommand{next_id++, kind, std::move(law)});
+    return sample(u, ModeCommand{next_id++, kind, std::move(law), {}});
   }
 
   // INIT -> STANDBY -> ARMED -> RUNNING, requests of u all along.

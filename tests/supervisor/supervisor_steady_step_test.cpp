@@ -87,7 +87,7 @@ TEST(SupervisorSteadyStep, ReusedOutputAlwaysMatchesTheState) {
     if (uni(rng) < 0.97) in.measurement = running_input(k).measurement;
     if (uni(rng) < 0.9) in.request = running_input(k).request;
     if (uni(rng) < 0.02) {
-      in.command = ModeCommand{++id, static_cast<CommandKind>(kind(rng)), laws[k % 4]};
+      in.command = ModeCommand{++id, static_cast<CommandKind>(kind(rng)), laws[k % 4], {}};
     }
     in.controller_alive = uni(rng) < 0.999;
     const SupervisorOutput& out = sup.step(in);

@@ -23,8 +23,8 @@ MachineState state_in(Mode mode) {
   MachineState s;
   s.mode = mode;
   s.active_law = "narc";
-  if (mode == Mode::kFault) s.latched = FaultRecord{FaultCause::kControllerLost, 3.0, "controller lost at t=3.000 s"};
-  if (mode == Mode::kEstop) s.latched = FaultRecord{FaultCause::kEmergencyStop, 3.0, "emergency stop (request 1) at t=3.000 s"};
+  if (mode == Mode::kFault) s.latched = FaultRecord{FaultCause::kControllerLost, 3.0, "controller lost at t=3.000 s", {}};
+  if (mode == Mode::kEstop) s.latched = FaultRecord{FaultCause::kEmergencyStop, 3.0, "emergency stop (request 1) at t=3.000 s", {}};
   return s;
 }
 
@@ -63,7 +63,7 @@ TEST(TransitionTable, EveryRowFiresAsDeclared) {
     if (row.guard == Guard::kMeasurementValid) in.measurement_valid = true;
     if (row.guard == Guard::kMeasurementInvalid) in.measurement_valid = false;
     const auto kind = kind_of(row.event);
-    if (kind) in.command = ModeCommand{41, *kind, row.guard == Guard::kKnownLaw ? "drc" : ""};
+    if (kind) in.command = ModeCommand{41, *kind, row.guard == Guard::kKnownLaw ? "drc" : "", {}};
 
     // auto_run at kT: seen from the start with a window reaching past it, joined late without.
     const RunJoin join{kT, row.guard == Guard::kSeenFromStart ? 2 * kT : kT / 2};
@@ -128,12 +128,38 @@ TEST(TransitionTable, EmergencyStopIsAcceptedInEveryMode) {
   for (int m = 0; m < kModeCount; ++m) {
     const Mode mode = static_cast<Mode>(m);
     MachineInputs in = quiet(mode);
-    in.command = ModeCommand{7, CommandKind::kEstop, ""};
+    in.command = ModeCommand{7, CommandKind::kEstop, "", {}};
     const MachineStep ms = step(state_in(mode), in);
     ASSERT_TRUE(ms.ack.has_value());
     EXPECT_TRUE(ms.ack->accepted) << to_string(mode);
     EXPECT_EQ(ms.next.mode, Mode::kEstop);
   }
+}
+
+// Issue 11: the fault record of an estop carries the command's sender (the
+// supervisor takes it as data), a condition's fault none.
+TEST(TransitionTable, AnEstopRecordCarriesItsSenderAConditionNone) {
+  MachineInputs in = quiet(Mode::kRunning);
+  in.command = ModeCommand{7, CommandKind::kEstop, "", CommandSender{"ehsctl@7", "p (ehsctl)"}};
+  const MachineStep ms = step(state_in(Mode::kRunning), in);
+  ASSERT_TRUE(ms.new_fault.has_value());
+  EXPECT_EQ(ms.new_fault->sender.client, "ehsctl@7");
+  EXPECT_EQ(ms.new_fault->sender.participant, "p (ehsctl)");
+  ASSERT_TRUE(ms.next.latched.has_value());
+  EXPECT_EQ(ms.next.latched->sender.client, "ehsctl@7");
+  MachineInputs lost = quiet(Mode::kRunning);
+  lost.controller_alive = false;
+  lost.command = ModeCommand{8, CommandKind::kHold, "", CommandSender{"ehsctl@8", "q"}};
+  const MachineStep fault = step(state_in(Mode::kRunning), lost);
+  ASSERT_TRUE(fault.new_fault.has_value());
+  EXPECT_TRUE(fault.new_fault->sender.empty());
+}
+
+TEST(CommandSender, DescribesWhatIsKnown) {
+  EXPECT_EQ(describe(CommandSender{}), "");
+  EXPECT_EQ(describe(CommandSender{"ehsctl@1", "0a (ehsctl)"}), "ehsctl@1, participant 0a (ehsctl)");
+  EXPECT_EQ(describe(CommandSender{"", "0a (x)"}), "unnamed client, participant 0a (x)");
+  EXPECT_EQ(describe(CommandSender{"ehsctl@1", ""}), "ehsctl@1, participant unknown");
 }
 
 struct Rejection {
@@ -191,7 +217,7 @@ TEST(TransitionTable, CommandsWithoutARowAreRejectedWithTheirReason) {
     SCOPED_TRACE(std::string(to_string(r.mode)) + " + " + std::string(to_string(r.kind)));
     const MachineState s = state_in(r.mode);
     MachineInputs in = quiet(r.mode);
-    in.command = ModeCommand{9, r.kind, "drc"};
+    in.command = ModeCommand{9, r.kind, "drc", {}};
     const MachineStep ms = step(s, in);
     ASSERT_TRUE(ms.ack.has_value());
     EXPECT_FALSE(ms.ack->accepted);
@@ -226,7 +252,7 @@ TEST(TransitionTable, StartNeedsFreshRequestsFromALiveController) {
     MachineInputs in = quiet(mode);
     in.requests_fresh = false;
     in.requests_detail = "no valid valve request within 1500 us of t=12.345 s (none received yet)";
-    in.command = ModeCommand{3, CommandKind::kStart, ""};
+    in.command = ModeCommand{3, CommandKind::kStart, "", {}};
     MachineStep ms = step(state_in(mode), in);
     ASSERT_TRUE(ms.ack.has_value());
     EXPECT_FALSE(ms.ack->accepted);
@@ -247,7 +273,7 @@ TEST(TransitionTable, StartNeedsFreshRequestsFromALiveController) {
 
 TEST(TransitionTable, SwitchToAnUnknownLawIsRejectedWithTheKnownOnes) {
   MachineInputs in = quiet(Mode::kRunning);
-  in.command = ModeCommand{5, CommandKind::kSwitchLaw, "lqr"};
+  in.command = ModeCommand{5, CommandKind::kSwitchLaw, "lqr", {}};
   const MachineStep ms = step(state_in(Mode::kRunning), in);
   ASSERT_TRUE(ms.ack.has_value());
   EXPECT_FALSE(ms.ack->accepted);
@@ -264,7 +290,7 @@ TEST(TransitionTable, ConditionsApplyBeforeTheCommand) {
   // start is told why.
   MachineInputs in = quiet(Mode::kRunning);
   in.controller_alive = false;
-  in.command = ModeCommand{8, CommandKind::kStart, ""};
+  in.command = ModeCommand{8, CommandKind::kStart, "", {}};
   const MachineStep ms = step(state_in(Mode::kRunning), in);
   EXPECT_EQ(ms.next.mode, Mode::kFault);
   ASSERT_TRUE(ms.ack.has_value());
@@ -318,10 +344,10 @@ TEST(TransitionTable, AutoRunAfterJoiningARunningLoopWaitsInStandby) {
   MachineStep idle = step(ms.next, in);
   EXPECT_EQ(idle.next.mode, Mode::kStandby);
   EXPECT_TRUE(idle.fired.empty());
-  in.command = ModeCommand{1, CommandKind::kArm, ""};
+  in.command = ModeCommand{1, CommandKind::kArm, "", {}};
   ms = step(ms.next, in);
   EXPECT_EQ(ms.next.mode, Mode::kArmed);
-  in.command = ModeCommand{2, CommandKind::kStart, ""};
+  in.command = ModeCommand{2, CommandKind::kStart, "", {}};
   ms = step(ms.next, in);
   EXPECT_EQ(ms.next.mode, Mode::kRunning);
   EXPECT_TRUE(ms.started_running);
