@@ -80,7 +80,7 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   in.measurement = sample.measurement;
   if (request) in.request = ValveRequest{request->u_ma, request->stamp.seq, request->stamp.sample_time_s};
   in.controller_alive = controller_alive();
-  in.plant_lost = watchdog_.plant_lost();
+  in.plant_lost = watchdog_.plant_lost().empty() ? plant_restarted_ : watchdog_.plant_lost();
   in.filter_lost = watchdog_.filter_lost();
   std::optional<Queued> in_flight;
   if (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].seq <= sample.stamp.seq) {
@@ -96,6 +96,7 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   if (request && phase_ != RigPhase::kStarted) take_first_request(*request, in.t, in.command);
   const Mode before = sup_.mode();
   const SupervisorOutput& out = sup_.step(in);
+  plant_restarted_.clear();  // one step: latched now (RUNNING, HOLD) or moot
   last_t_ = in.t;
   last_step_wall_ns_ = now_ns;
   stepped_seq_ = std::max(stepped_seq_.value_or(0), sample.stamp.seq);
@@ -326,6 +327,12 @@ void RigSupervisor::stop(const std::string& reason, std::int64_t now_ns) {
 }
 
 void RigSupervisor::restart_plant() {
+  const Mode m = sup_.mode();
+  if (m == Mode::kRunning || m == Mode::kHold) {  // the modes that drive the valve
+    plant_restarted_ = "plant lost: a new plant run began while " +
+                       std::string(to_string(m)) + " at " +
+                       time_text(newest_ ? newest_->stamp.sample_time_s : 0.0);
+  }
   newest_.reset();
   stepped_seq_.reset();
   waiting_.reset();

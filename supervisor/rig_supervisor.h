@@ -210,6 +210,10 @@ class RigSupervisor {
   // loop watchdog's progress and, in the Supervisor, the last time, the newest
   // request seq and the measurement (Supervisor::restart_plant). The mode is
   // kept: a FAULT ("plant lost") stays latched until reset, arm and start.
+  // A new run while RUNNING or HOLD (the watchdog
+  // had not judged the old plant lost) latches FAULT on the new run's first
+  // step as a lost plant: a plant that starts over mid-run is never driven
+  // by requests computed for the old one.
   void restart_plant();
 
   RigPhase phase() const { return phase_; }
@@ -269,6 +273,7 @@ class RigSupervisor {
   bool liveliness_ = true;
   bool stalled_ = false;            // lockstep: the pending sample waited stall_ns
   std::string controller_verdict_;  // why the controller was judged lost
+  std::string plant_restarted_;     // a new plant run while active: the fault to latch
   std::optional<Sensor> newest_;
   std::optional<std::uint64_t> stepped_seq_;  // newest sample stepped
   std::optional<Request> waiting_;            // lockstep: ahead of its sensor sample

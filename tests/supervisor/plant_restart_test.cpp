@@ -120,6 +120,31 @@ TEST(RigSupervisorPlantRestart, NewRunIsSteppedSafeUntilResetArmStartThenTheRequ
   }
 }
 
+// A new run before the watchdog judged the old plant lost (a plant restarted
+// faster than the bound, or a second plant of the same name taking over):
+// the loop was RUNNING, nothing latched. The new run's first step latches
+// FAULT as a lost plant, and every sample of it is answered safe.
+TEST(RigSupervisorPlantRestart, ANewRunWhileRunningLatchesPlantLost) {
+  for (bool lockstep : {true, false}) {
+    SCOPED_TRACE(lockstep ? "lockstep" : "real time");
+    Rig r(lockstep);
+    r.run(0, 200);
+    ASSERT_EQ(r.rig.mode(), Mode::kRunning);
+    r.rig.restart_plant();
+    r.run_id = 2;
+    const std::size_t sent = r.out.commands.size();
+    r.run(0, 20);
+    EXPECT_EQ(r.rig.mode(), Mode::kFault);
+    EXPECT_EQ(r.rig.fault_reason().rfind("plant lost: a new plant run began while RUNNING", 0), 0u)
+        << r.rig.fault_reason();
+    ASSERT_GT(r.out.commands.size(), sent);
+    for (std::size_t i = sent; i < r.out.commands.size(); ++i) {
+      EXPECT_TRUE(is_safe(r.out.commands[i].source)) << i;
+      EXPECT_EQ(r.out.commands[i].u_ma, 0.0) << i;
+    }
+  }
+}
+
 TEST(RigSupervisorPlantRestart, ControlWithoutRestartTheNewRunIsNeverAnswered) {
   Rig r(/*lockstep=*/true);
   r.run(0, 200);
