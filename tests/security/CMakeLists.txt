@@ -30,7 +30,8 @@ ehs_add_test(security_settings_test
 # the rig's topic names and QoS profiles (tests 1-4 of issue 10).
 add_executable(security-intruder security_intruder.cpp)
 target_include_directories(security-intruder PRIVATE ${CMAKE_SOURCE_DIR})
-target_link_libraries(security-intruder PRIVATE ehs_topic_pubsub ehs_proto CLI11::CLI11 ehs_warnings)
+target_link_libraries(security-intruder PRIVATE ehs_rig_dds ehs_topic_pubsub ehs_proto CLI11::CLI11
+  ehs_warnings)
 
 ehs_add_test(security_integration_test
   SOURCES security_integration_test.cpp

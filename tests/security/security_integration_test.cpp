@@ -361,7 +361,10 @@ TEST_F(SecureRig, EhsctlJoinsAgainWhenItsHandshakeWithTheSupervisorStalls) {
                  "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
                  "security { handshake_timeout_s: 1.5 start_attempts: 2 }\n");
   std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
-  args.insert(args.end(), {"--name", "ehs-supervisor"});
+  // Transports as a supervisor of this localhost_only rig has them: ehsctl
+  // joins by loopback UDP alone (ehsctl_transport), which a stand-in on every
+  // interface without the loopback never hears on a host with other interfaces.
+  args.insert(args.end(), {"--name", "ehs-supervisor", "--localhost-only"});
   Intruder peer("ehs-supervisor", domain, args, tmp.path);
   peer.wait_running();
   const auto t0 = std::chrono::steady_clock::now();

@@ -45,6 +45,7 @@
 #include "idl/ehs_rig.pb.h"
 #include "idl/ehs_topicsPubSubTypes.h"
 #include "services/pubsub/qos_profiles.h"
+#include "services/pubsub/security_settings.h"
 #include "services/topics/topic_names.h"
 
 namespace {
@@ -130,6 +131,9 @@ int main(int argc, char** argv) {
   app.add_option("--writers", writers, "Topics to try writers on")->capture_default_str();
   app.add_option("--seq", fixed_seq, "Stamp every sample with this seq (default: the sample's own)");
   app.add_option("--name", participant_name, "Participant name")->capture_default_str();
+  bool localhost_only = false;
+  app.add_flag("--localhost-only", localhost_only,
+               "Shared memory and loopback UDP only, as a rig process of a localhost_only rig");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
@@ -142,6 +146,11 @@ int main(int argc, char** argv) {
   fdds::DomainParticipantQos pqos;
   f->get_participant_qos_from_profile(ehs::services::kParticipantProfile, pqos);
   pqos.name(participant_name);
+  if (localhost_only) {
+    ehs::config::RigConfig local;
+    local.set_localhost_only(true);
+    ehs::services::apply_localhost_only(local, pqos);
+  }
   if (!cert.empty()) {
     auto& p = pqos.properties().properties();
     p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
