@@ -75,6 +75,7 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, std::int64_t now_ns) {
 void PlantNode::on_command_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
   monitor_.writer_gone(w);
+  if (monitor_.pairing().producer_alive()) command_alive_ = true;  // its successor is alive
 }
 
 void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& from,
@@ -112,7 +113,8 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
 void PlantNode::on_command_liveliness(const SampleOrigin& writer, bool alive, std::int64_t /*now_ns*/) {
   std::lock_guard<std::mutex> lock(mu_);
   // A stranger's liveliness says nothing about the supervisor's commands.
-  if (monitor_.on_liveliness(writer, alive)) command_alive_ = alive;
+  const std::optional<bool> supervisor = monitor_.on_liveliness(writer, alive);
+  if (supervisor) command_alive_ = *supervisor;
 }
 
 void PlantNode::on_command_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {

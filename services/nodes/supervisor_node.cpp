@@ -143,9 +143,11 @@ void SupervisorNode::on_filtered(const msg::FilteredState& m, std::int64_t now_n
   on_filtered(m, SampleOrigin{}, now_ns);
 }
 
-void SupervisorNode::on_request_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
+void SupervisorNode::on_request_writer_gone(const WriterId& w, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
   requests_.writer_gone(w);
+  // A successor alive before its predecessor left (a restarted controller).
+  if (requests_.pairing().producer_alive()) rig_.on_liveliness(true, now_ns);
 }
 
 void SupervisorNode::on_sensor_writer_gone(const WriterId& w, std::int64_t /*now_ns*/) {
@@ -224,8 +226,8 @@ void SupervisorNode::on_command(const msg::ModeCommand& m, const SampleOrigin& f
 
 void SupervisorNode::on_request_liveliness(const SampleOrigin& writer, bool alive, std::int64_t now_ns) {
   std::lock_guard<std::mutex> lock(mu_);
-  if (!requests_.on_liveliness(writer, alive)) return;  // a stranger's: not the controller
-  rig_.on_liveliness(alive, now_ns);
+  const std::optional<bool> controller = requests_.on_liveliness(writer, alive);
+  if (controller) rig_.on_liveliness(*controller, now_ns);  // a stranger's says nothing
 }
 
 void SupervisorNode::on_request_deadline(std::uint64_t total, std::int64_t /*now_ns*/) {

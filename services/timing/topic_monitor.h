@@ -9,6 +9,7 @@
 // serialises calls.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "idl/ehs_topics.h"
@@ -47,13 +48,12 @@ class TopicMonitor {
   // Only samples of this run (the plant's own) are accepted.
   void pin_run(std::uint64_t run_id) { run_.pin(run_id); }
   void on_deadline_missed(std::uint64_t total_count) { deadline_misses_ = total_count; }
-  // A writer's liveliness changed. True when it is the paired writer's (or,
-  // before pairing, a possible producer's): the caller acts on it; a
-  // stranger's is ignored. Losses of the paired writer are counted.
-  bool on_liveliness(const SampleOrigin& writer, bool alive) {
-    if (!pairing_.speaks_for_producer(writer)) return false;
-    if (!alive) ++liveliness_lost_;
-    return true;
+  // A writer's liveliness changed: whether the producer is alive now, or
+  // nullopt for a stranger's (writer_pairing.h). Producer losses are counted.
+  std::optional<bool> on_liveliness(const SampleOrigin& writer, bool alive) {
+    const std::optional<bool> producer = pairing_.on_liveliness(writer, alive);
+    if (producer && !alive) ++liveliness_lost_;
+    return producer;
   }
   void add_overruns(std::uint64_t n) { overruns_ += n; }
   // A sample with NaN/Inf where the service acts on it: rejected, treated as missing.

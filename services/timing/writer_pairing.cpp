@@ -45,10 +45,20 @@ bool WriterPairing::admit(const SampleOrigin& from) {
   return false;
 }
 
-bool WriterPairing::speaks_for_producer(const SampleOrigin& w) const {
-  if (!w.known) return true;
-  if (paired_) return *paired_ == w.writer;
-  return producer_.empty() || w.participant == producer_;
+std::optional<bool> WriterPairing::on_liveliness(const SampleOrigin& w, bool alive) {
+  const bool producer = !w.known || producer_.empty() || w.participant == producer_ ||
+                        (paired_ && *paired_ == w.writer);
+  if (!producer) return std::nullopt;
+  if (alive) {
+    alive_.insert(w.writer);
+  } else {
+    alive_.erase(w.writer);
+  }
+  return producer_alive();
+}
+
+bool WriterPairing::producer_alive() const {
+  return paired_ ? alive_.count(*paired_) > 0 : !alive_.empty();
 }
 
 void WriterPairing::writer_gone(const WriterId& w) {

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "services/timing/sample_origin.h"
@@ -31,9 +32,13 @@ class WriterPairing {
   bool admit(const SampleOrigin& from);
   // That writer left (unmatched, liveliness lost): a successor may pair.
   void writer_gone(const WriterId& w);
-  // Whether news about `w` (its liveliness) is news about the producer: the
-  // paired writer, or before pairing any writer that may pair; never a stranger.
-  bool speaks_for_producer(const SampleOrigin& w) const;
+  // Liveliness per writer. A stranger's change is ignored (nullopt); for a
+  // writer of the producer's name it returns whether the producer is alive
+  // now: the paired writer alive or, unpaired, any such writer alive. A
+  // successor's "alive" may come before its predecessor's loss (a restarted
+  // controller within the lease): the set keeps it for writer_gone.
+  std::optional<bool> on_liveliness(const SampleOrigin& w, bool alive);
+  bool producer_alive() const;
 
   bool paired() const { return paired_.has_value(); }
   std::uint64_t foreign_samples() const { return foreign_; }
@@ -51,6 +56,7 @@ class WriterPairing {
   std::optional<WriterId> last_foreign_;
   std::string foreign_text_;
   std::uint32_t repairings_ = 0;
+  std::set<WriterId> alive_;  // producer writers alive (liveliness)
 };
 
 }  // namespace ehs::services

@@ -66,21 +66,26 @@ TEST(WriterPairing, LocalSamplesAndAnUnnamedProducerPairAsBefore) {
   EXPECT_FALSE(any.admit(writer(4, 1, "bench")));
 }
 
-// Liveliness news counts only for the producer: the paired writer once there
-// is one (an impostor of the same name included: not paired, not the
-// producer), before that any writer of the producer's name; a stranger never.
-TEST(WriterPairing, OnlyThePairedWritersLivelinessSpeaksForTheProducer) {
+// Liveliness per writer: a stranger's says nothing; the producer is alive
+// while its paired writer is. A restarted producer's writer may turn alive
+// before its predecessor's lease ran out (containers: lease 0.5 s, restart
+// 0.2 s): once the predecessor is gone, the successor keeps the producer alive.
+TEST(WriterPairing, LivelinessIsThePairedWritersAndASuccessorAliveEarlyCounts) {
   WriterPairing p("ehs/valve_request", "ehs-controller");
   const SampleOrigin intruder = writer(9, 3, "intruder");
-  const SampleOrigin controller = writer(2, 3, "ehs-controller");
-  const SampleOrigin impostor = writer(7, 3, "ehs-controller");
-  EXPECT_FALSE(p.speaks_for_producer(intruder));
-  EXPECT_TRUE(p.speaks_for_producer(controller));  // not paired yet: it may pair
-  ASSERT_TRUE(p.admit(controller));
-  EXPECT_TRUE(p.speaks_for_producer(controller));
-  EXPECT_FALSE(p.speaks_for_producer(impostor));
-  EXPECT_FALSE(p.speaks_for_producer(intruder));
-  EXPECT_TRUE(p.speaks_for_producer(SampleOrigin{}));  // the in-memory twin's one writer
+  const SampleOrigin old_one = writer(2, 3, "ehs-controller");
+  const SampleOrigin successor = writer(4, 3, "ehs-controller");
+  EXPECT_EQ(p.on_liveliness(intruder, true), std::nullopt);
+  EXPECT_EQ(p.on_liveliness(old_one, true), true);
+  ASSERT_TRUE(p.admit(old_one));
+  // A stranger alive does not hide the paired writer's loss.
+  EXPECT_EQ(p.on_liveliness(intruder, true), std::nullopt);
+  EXPECT_EQ(p.on_liveliness(successor, true), true);  // alive early; old still paired
+  EXPECT_EQ(p.on_liveliness(old_one, false), false);  // the paired one is lost
+  p.writer_gone(old_one.writer);
+  EXPECT_TRUE(p.producer_alive());                    // the successor is there
+  ASSERT_TRUE(p.admit(successor));
+  EXPECT_EQ(p.on_liveliness(successor, false), false);
 }
 
 }  // namespace
