@@ -159,6 +159,7 @@ bool RigSupervisor::pending() const {
 }
 
 void RigSupervisor::answer_pending(std::int64_t now_ns) {
+  settle_late(now_ns);
   step_and_answer(*newest_, std::nullopt, newest_->stamp, true, now_ns);
 }
 
@@ -182,7 +183,11 @@ void RigSupervisor::on_request(const RequestArrival& r, std::int64_t now_ns) {
     waiting_ = request;  // its sensor sample is on the way: step it then, with its measurement
     return;
   }
-  if (seq < newest_->stamp.seq) return;  // overtaken: that sample counts as missed
+  if (seq < newest_->stamp.seq) {
+    step_late(request, now_ns);  // still waiting for it, or overtaken: counted as missed
+    return;
+  }
+  settle_late(now_ns);
   step_and_answer(*newest_, request, r.stamp, true, now_ns);
 }
 
@@ -221,18 +226,45 @@ void RigSupervisor::on_sensor(const SensorArrival& s, std::int64_t now_ns) {
   if (!steps_samples(phase_)) return;  // auto-run from the start waits for the first request
   if (!timing_.lockstep && previous &&
       (!stepped_seq_ || *stepped_seq_ < previous->stamp.seq)) {
-    // Real time: the previous sample got no usable request. Its step is a
-    // miss; a safe or idle answer goes out for this sample.
-    step_and_answer(*previous, std::nullopt, s.stamp, false, now_ns);
+    // Real time: the previous sample got no usable request yet. It may wait
+    // late_answer_periods more samples for a late one; past that its step is
+    // a miss, and a safe or idle answer goes out for this sample.
+    late_.push_back(*previous);
+    while (late_.size() > timing_.late_answer_periods) {
+      const Sensor missed = late_.front();
+      late_.pop_front();
+      step_and_answer(missed, std::nullopt, s.stamp, false, now_ns);
+    }
   }
   if (waiting_ && waiting_->stamp.seq == s.stamp.seq) {
     const Request r = *waiting_;
     waiting_.reset();
+    settle_late(now_ns);
     step_and_answer(*newest_, r, r.stamp, true, now_ns);
     return;
   }
   waiting_.reset();
   if (answers_alone()) answer_pending(now_ns);
+}
+
+void RigSupervisor::settle_late(std::int64_t now_ns) {
+  while (!late_.empty()) {
+    const Sensor missed = late_.front();
+    late_.pop_front();
+    if (!stepped_seq_ || *stepped_seq_ < missed.stamp.seq) step(missed, std::nullopt, now_ns);
+  }
+}
+
+void RigSupervisor::step_late(const Request& request, std::int64_t now_ns) {
+  while (!late_.empty() && late_.front().stamp.seq < request.stamp.seq) {
+    const Sensor missed = late_.front();
+    late_.pop_front();
+    step(missed, std::nullopt, now_ns);
+  }
+  if (late_.empty() || late_.front().stamp.seq != request.stamp.seq) return;  // not waiting
+  const Sensor own = late_.front();
+  late_.pop_front();
+  step_and_answer(own, request, request.stamp, true, now_ns);
 }
 
 void RigSupervisor::on_filtered(std::uint64_t seq, std::int64_t now_ns) {
@@ -336,6 +368,7 @@ void RigSupervisor::restart_plant() {
   newest_.reset();
   stepped_seq_.reset();
   waiting_.reset();
+  late_.clear();
   last_sent_.reset();
   watchdog_.restart_plant();
   sup_.restart_plant();

@@ -14,6 +14,11 @@
 //   - real time: a sample that got no usable request is stepped without one
 //     (a miss) when the next sample arrives, and a safe or idle answer is sent
 //     for that next sample (a held request needs no message: the plant holds);
+//     with late_answer_periods = n > 0 it waits until n more samples arrived:
+//     a request up to n periods late still steps its own sample (the plant
+//     applies a late command as the newest, docs/supervisor.md "Late answers"),
+//     so a loop slower than T on a slow host runs with n periods of dead time
+//     instead of losing every request;
 //   - the controller is lost (liveliness, or lockstep: a sample waited
 //     stall_ns): the pending sample is stepped at once with controller_alive =
 //     false and from then on every sensor sample is stepped on arrival.
@@ -169,6 +174,10 @@ struct RigTimingSettings {
   // T) and the run's length; period_ns = 0 switches the watchdog off.
   std::int64_t period_ns = 0;
   std::uint64_t samples = 0;  // 0: unknown (every sample may have a successor)
+  // Real time: periods a request may come after its sample's successor and
+  // still step its own sample (RigTiming.late_answer_periods); 0: a miss is
+  // stepped as soon as the next sample arrives.
+  std::uint32_t late_answer_periods = 0;
 };
 
 class RigSupervisor {
@@ -255,6 +264,11 @@ class RigSupervisor {
   void controller_lost(const std::string& verdict, std::int64_t now_ns);
   void answer_pending(std::int64_t now_ns);
   bool pending() const;  // the newest sample has not been stepped
+  // Real time: the samples before the newest still waiting for their late
+  // request are stepped now as misses, without an answer (one follows).
+  void settle_late(std::int64_t now_ns);
+  // A late request for one of them: the older ones are misses, it steps its own.
+  void step_late(const Request& request, std::int64_t now_ns);
   void send(const RigValveCommand& c, std::int64_t now_ns);
   void emit(const RigValveCommand& c, std::int64_t now_ns);  // to the valve, watched
   // Nothing answers the samples but this class (controller or filter lost).
@@ -277,6 +291,7 @@ class RigSupervisor {
   std::optional<Sensor> newest_;
   std::optional<std::uint64_t> stepped_seq_;  // newest sample stepped
   std::optional<Request> waiting_;            // lockstep: ahead of its sensor sample
+  std::deque<Sensor> late_;  // real time: unstepped samples before the newest, oldest first
   std::optional<RigValveCommand> last_sent_;
   std::int64_t last_step_wall_ns_ = 0;
   double last_t_ = 0.0;

@@ -21,6 +21,7 @@ LoopSettings make_loop_settings(const config::Scenario& scenario, const config::
   s.startup_ns = to_ns(t.startup_timeout_s());
   s.max_missed_requests = t.max_missed_requests();
   s.max_held_commands = t.max_held_commands();
+  s.late_answer_periods = s.lockstep ? 0 : t.late_answer_periods();
   s.sequence.ahead = t.sequence_window();
   s.sequence.wall_period_ns = s.lockstep ? 0 : s.period_ns;
   s.sequence.sample_time_s = s.sample_time_s;

@@ -23,6 +23,7 @@ struct LoopSettings {
   std::int64_t startup_ns = 0;
   std::uint32_t max_missed_requests = 0;
   std::uint32_t max_held_commands = 0;
+  std::uint32_t late_answer_periods = 0;  // real time: periods an answer may come late
   SequenceWindow sequence;        // every loop input's paired-writer sequence sanity
 };
 

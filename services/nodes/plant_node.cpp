@@ -136,9 +136,10 @@ void PlantNode::tick(std::uint64_t due_k, std::int64_t now_ns) {
   const std::uint64_t periods = due_k - k_;
   if (periods > 1) monitor_.add_overruns(periods - 1);
   for (std::uint64_t i = 0; i < periods && !finished_; ++i) {
-    bool fresh = false;
-    if (newest_ && newest_->stamp().seq() == k_) {
-      fresh = true;
+    const bool fresh = newest_ && newest_->stamp().seq() == k_;
+    // A command up to late_answer_periods behind still comes from a live
+    // loop (RigTiming.late_answer_periods): not a held one.
+    if (newest_ && newest_->stamp().seq() + settings_.late_answer_periods >= k_) {
       consecutive_held_ = 0;
     } else {
       ++consecutive_held_;

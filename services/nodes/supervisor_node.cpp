@@ -48,7 +48,7 @@ SupervisorNode::SupervisorNode(const config::Scenario& scenario, const LoopSetti
       rig_(scenario.supervisor(), scenario.supervisor().current_limit_ma(),
            supervisor::RigTimingSettings{settings.lockstep, settings.stall_ns,
                                          auto_run_join_window_s, settings.period_ns,
-                                         settings.steps},
+                                         settings.steps, settings.late_answer_periods},
            start, default_law(scenario), *this),
       requests_(topics::kValveRequest, settings.thresholds, settings.watchdog_ns,
                 topics::kServiceController, settings.sequence),

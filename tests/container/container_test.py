@@ -707,7 +707,22 @@ def finish_and_read(rig):
     rig.wait("plant finished", lambda: rig.status("plant")[0] == "exited", timeout)
     rig.dc("stop", "--timeout", "5", timeout=RUN_TIMEOUT_S)
     _, plant = read_csv(rig.read_recording("plant.csv"))
+    log_command_sources(plant)
     return plant
+
+
+def log_command_sources(plant, bin_samples=5000):
+    """Where the plant's commands came from, per bin of samples (source, with
+    "late" when it was not the command of that very sample): how a failed
+    recovery looked, in the test log."""
+    bins = {}
+    for r in plant:
+        key = r["source"] + ("" if r["fresh"] == "1" else " late")
+        b = bins.setdefault(int(r["k"]) // bin_samples, {})
+        b[key] = b.get(key, 0) + 1
+    for b in sorted(bins):
+        h.log("plant samples %d-%d by command source: %s"
+              % (b * bin_samples, (b + 1) * bin_samples - 1, sorted(bins[b].items())))
 
 
 def test_kill_controller(args):

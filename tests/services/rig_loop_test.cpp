@@ -58,7 +58,12 @@ struct Rig {
     bus.subscribe<msg::ValveRequest>(
         topics::kValveRequest,
         [this](const msg::ValveRequest& m, std::int64_t now) {
-          if (!controller_dead) supervisor.on_request(m, now);
+          if (controller_dead) return;
+          if (delayed_requests != nullptr) {
+            delayed_requests->push_back(m);  // delivered by the test, later
+          } else {
+            supervisor.on_request(m, now);
+          }
         },
         request_events);
     bus.subscribe<msg::ValveCommand>(
@@ -82,6 +87,7 @@ struct Rig {
   ControllerNode controller;
   SupervisorNode supervisor;
   bool controller_dead = false;
+  std::vector<msg::ValveRequest>* delayed_requests = nullptr;
 };
 
 std::vector<run::LoopSample> reference_run(const config::Scenario& s, const char* law) {
@@ -315,6 +321,61 @@ TEST(RigLoop, RealTimeStaleControllerGoesSafeAndThePlantDriverNullsTheValve) {
   EXPECT_EQ(trace.back().u_applied_ma, 0.0);
   EXPECT_EQ(trace.back().source, static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL));
   EXPECT_NE(trace[199].u_applied_ma, 0.0);
+}
+
+// A loop slower than T: every request reaches the supervisor after the next
+// sensor sample (the secure container rig on a slow host). With
+// late_answer_periods each one still steps its own sample and reaches the
+// plant one period late; without, every request is overtaken, the
+// supervisor goes to its safe state and the plant's driver nulls the valve.
+std::vector<PlantTraceRow> run_with_requests_one_period_late(std::uint32_t late_answer_periods,
+                                                             bool* safe_state) {
+  const config::Scenario s = scenario_for("condition1_nominal.pbtxt", false, 1.0);
+  config::RigConfig rc = real_time();
+  rc.mutable_timing()->set_late_answer_periods(late_answer_periods);
+  // As the container rig: 1.3 ms is late, not too late, for both.
+  rc.mutable_timing()->set_late_threshold_s(0.005);
+  rc.mutable_timing()->set_too_late_threshold_s(0.02);
+  Rig rig(s, rc, "narc");
+  std::vector<msg::ValveRequest> in_flight;
+  rig.plant.start(0);
+  rig.bus.pump();  // sample 0 primes the plant on time
+  rig.delayed_requests = &in_flight;
+  std::vector<msg::ValveRequest> previous;
+  for (std::uint64_t k = 1; k <= 500; ++k) {
+    const std::int64_t now = static_cast<std::int64_t>(k) * kMs;
+    rig.bus.set_now(now);
+    rig.plant.tick(k, now);
+    rig.bus.pump();  // sensor k reaches the supervisor; request k leaves the controller
+    rig.bus.set_now(now + 300'000);
+    for (const msg::ValveRequest& m : previous) rig.supervisor.on_request(m, now + 300'000);
+    rig.bus.pump();  // the command for k - 1 reaches the plant
+    previous.swap(in_flight);
+    in_flight.clear();
+  }
+  *safe_state = rig.supervisor.safe_state();
+  return rig.plant.take_trace();
+}
+
+TEST(RigLoop, RealTimeLoopSlowerThanThePeriodRunsOnLateAnswersWithLateAnswerPeriods) {
+  bool safe = true;
+  const std::vector<PlantTraceRow> trace = run_with_requests_one_period_late(1, &safe);
+  EXPECT_FALSE(safe);
+  ASSERT_GE(trace.size(), 500u);
+  for (std::size_t k = 10; k < 500; ++k) {
+    ASSERT_EQ(trace[k].source, static_cast<std::uint32_t>(msg::COMMAND_FROM_REQUEST)) << k;
+    ASSERT_FALSE(trace[k].fresh) << k;  // one period late, applied all the same
+  }
+  EXPECT_NE(trace[499].u_applied_ma, 0.0);
+}
+
+TEST(RigLoop, RealTimeLoopSlowerThanThePeriodGoesSafeWithoutLateAnswerPeriods) {
+  bool safe = false;
+  const std::vector<PlantTraceRow> trace = run_with_requests_one_period_late(0, &safe);
+  EXPECT_TRUE(safe);
+  ASSERT_GE(trace.size(), 500u);
+  EXPECT_EQ(trace[499].source, static_cast<std::uint32_t>(msg::COMMAND_SAFE_NULL));
+  EXPECT_EQ(trace[499].u_applied_ma, 0.0);
 }
 
 TEST(RigLoop, RealTimePlantNullsTheValveWhenTheSupervisorDies) {

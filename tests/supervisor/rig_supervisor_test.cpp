@@ -35,9 +35,11 @@ struct Recorded : RigOutputs {
 class RigScript {
  public:
   explicit RigScript(RigStart start = RigStart::kAutoRun, bool lockstep = true,
-                     const config::SupervisorConfig& config = config::SupervisorConfig())
-      : rig(config, 10.0, RigTimingSettings{lockstep, kStallNs, kJoinWindowS}, start, "narc",
-            out) {}
+                     const config::SupervisorConfig& config = config::SupervisorConfig(),
+                     std::uint32_t late_answer_periods = 0)
+      : rig(config, 10.0,
+            RigTimingSettings{lockstep, kStallNs, kJoinWindowS, 0, 0, late_answer_periods}, start,
+            "narc", out) {}
 
   static LoopStamp stamp(std::uint64_t k) {
     return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
@@ -166,6 +168,84 @@ TEST(RigSupervisor, RealTimeMissIsSteppedWhenTheNextSampleArrives) {
       << s.rig.fault_reason();
   // A fresh request for the newest sample: forwarded again.
   s.request(5, 1.0);
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);
+  EXPECT_FALSE(s.rig.safe_state());
+}
+
+// late_answer_periods = 2: a loop slower than T (every request comes after
+// its sample's successor) still steps each sample with its own request.
+TEST(RigSupervisor, RealTimeLateRequestsWithinTheLatePeriodsStepTheirOwnSamples) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false, config::SupervisorConfig(), 2);
+  s.answered(0, 1.0);
+  s.sensor(1);
+  for (std::uint64_t k = 1; k <= 50; ++k) {
+    s.sensor(k + 1);  // the successor comes first
+    s.request(k, 1.0 + 0.01 * static_cast<double>(k));
+    ASSERT_EQ(s.last().stamp.seq, k);  // answered with its own sample's stamp
+    EXPECT_EQ(s.last().source, CommandSource::kRequest);
+    EXPECT_DOUBLE_EQ(s.last().u_ma, 1.0 + 0.01 * static_cast<double>(k));
+  }
+  EXPECT_EQ(s.rig.status().counters.missed_requests, 0u);
+  EXPECT_EQ(s.rig.status().commands_forwarded, 51u);
+  EXPECT_FALSE(s.rig.safe_state());
+}
+
+// The same loop with the default 0: each request is overtaken and the rig
+// goes to its safe state (what the secure container rig did on a slow host).
+TEST(RigSupervisor, RealTimeLateRequestsWithoutLatePeriodsAreMisses) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  s.answered(0, 1.0);
+  s.sensor(1);
+  for (std::uint64_t k = 1; k <= 50; ++k) {
+    s.sensor(k + 1);
+    s.request(k, 1.0);
+  }
+  EXPECT_EQ(s.rig.status().commands_forwarded, 1u);  // sample 0's alone
+  EXPECT_GE(s.rig.status().counters.missed_requests, 4u);
+  EXPECT_TRUE(s.rig.safe_state());
+}
+
+TEST(RigSupervisor, RealTimeMissWithLatePeriodsIsSteppedOnlyWhenThatManyMoreSamplesArrived) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false, config::SupervisorConfig(), 2);
+  s.answered(0, 1.0);
+  s.sensor(1);
+  s.sensor(2);
+  s.sensor(3);  // sample 1 may still wait for samples 2 and 3
+  EXPECT_EQ(s.rig.status().counters.missed_requests, 0u);
+  s.sensor(4);  // now sample 1 is a miss (held: no message)
+  EXPECT_EQ(s.rig.status().counters.missed_requests, 1u);
+  EXPECT_EQ(s.out.commands.size(), 1u);
+  // Sample 3's request: sample 2, still waiting, is a miss; 3 steps with it.
+  s.request(3, 2.0);
+  EXPECT_EQ(s.rig.status().counters.missed_requests, 2u);
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 3u);
+  EXPECT_EQ(s.last().source, CommandSource::kRequest);
+  // A request for a sample already stepped as a miss answers nothing.
+  s.request(1, 9.0);
+  s.request(2, 9.0);
+  EXPECT_EQ(s.out.commands.size(), 2u);
+  // The newest one's request: nothing older is waiting any more.
+  s.request(4, 3.0);
+  ASSERT_EQ(s.out.commands.size(), 3u);
+  EXPECT_EQ(s.last().stamp.seq, 4u);
+  EXPECT_EQ(s.rig.status().counters.missed_requests, 2u);
+}
+
+TEST(RigSupervisor, RealTimeSafeAnswerWithLatePeriodsGoesToTheNewestSample) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false, config::SupervisorConfig(), 1);
+  s.answered(0, 1.0);
+  // No request at all: misses 1..3 hold, the fourth is past the tolerated 3.
+  for (std::uint64_t k = 1; k <= 5; ++k) s.sensor(k);
+  EXPECT_EQ(s.rig.status().consecutive_misses, 3u);
+  EXPECT_EQ(s.out.commands.size(), 1u);
+  s.sensor(6);  // sample 4 is the fourth miss: a safe answer, for sample 6
+  ASSERT_EQ(s.out.commands.size(), 2u);
+  EXPECT_EQ(s.last().stamp.seq, 6u);
+  EXPECT_EQ(s.last().source, CommandSource::kSafeNull);
+  EXPECT_TRUE(s.rig.safe_state());
+  s.request(5, 1.0);  // late, but its sample still waits: fresh again
+  EXPECT_EQ(s.last().stamp.seq, 5u);
   EXPECT_EQ(s.last().source, CommandSource::kRequest);
   EXPECT_FALSE(s.rig.safe_state());
 }
