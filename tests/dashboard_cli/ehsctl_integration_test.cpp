@@ -41,7 +41,8 @@ struct Ctl {
 // The four services started by hand on `domain` with `rig_text`.
 struct Services {
   Services(const std::string& dir, const std::string& domain, const std::string& rig_text,
-           double duration_s, const char* law, std::vector<std::string> controller_extra = {}) {
+           double duration_s, const char* law, std::vector<std::string> controller_extra = {})
+      : dir_(dir) {
     const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", duration_s);
     rig = dir + "/rig.pbtxt";
     ts::write_text(rig, rig_text);
@@ -71,8 +72,19 @@ struct Services {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  // Every service's log, for a failure message.
+  std::string logs() const {
+    std::string out;
+    for (const char* name : {"plant", "filter", "ctrl", "sup"}) {
+      out += std::string("--- ") + name + ".log\n" + ts::read_text(dir_ + "/" + name + ".log");
+    }
+    return out;
+  }
   std::string rig;
   std::unique_ptr<ChildProcess> sup, ctrl, filter, plant;
+
+ private:
+  std::string dir_;
 };
 
 bool has(const ts::Output& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
@@ -257,7 +269,9 @@ TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatch
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(rig.ctrl->pid(), SIGSTOP);
   rig.wait_plant(60);
-  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  // Seen once in CI: the plant still running after 60 s, its log empty; the
+  // supervisor's view and every log say where the loop stood.
+  ASSERT_TRUE(rig.plant->exited_ok()) << ctl({"status"}).text << rig.logs();
   ::kill(rig.ctrl->pid(), SIGCONT);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ts::Output o = ctl({"status"});
