@@ -88,7 +88,7 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
     in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law, CommandSender{"scenario", ""}},
                        !sw.keep_estimates};
     in.command = in_flight->command;
-  } else if (!queued_.empty()) {
+  } else if (!queued_.empty() && !waits_for_request(queued_.front(), request.has_value(), now_ns)) {
     in_flight = std::move(queued_.front());
     queued_.pop_front();
     in.command = in_flight->command;
@@ -120,6 +120,15 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   }
   if (changed) out_.status_changed(now_ns);
   return out;
+}
+
+bool RigSupervisor::waits_for_request(const Queued& q, bool has_request,
+                                      std::int64_t now_ns) const {
+  // A miss step (the loop a period late on a slow host) would refuse it as
+  // "no valid valve request", though the next request is a period away.
+  // Only a start alone in the queue waits: an estop behind it never does.
+  return q.command.kind == CommandKind::kStart && queued_.size() == 1 && !has_request &&
+         now_ns - q.arrival_ns < kIdleCommandWaitNs;
 }
 
 void RigSupervisor::handled(const Queued& q, const CommandAck& ack, std::int64_t now_ns) {
@@ -304,7 +313,7 @@ void RigSupervisor::on_command(const RigCommand& c, std::int64_t now_ns) {
   }
   queued_.push_back(Queued{ModeCommand{c.request_id, static_cast<CommandKind>(c.kind), c.law,
                                        CommandSender{c.client, c.participant}},
-                           c.reset_estimates});
+                           c.reset_estimates, now_ns});
 }
 
 void RigSupervisor::schedule_switches(std::vector<RigScheduledSwitch> schedule) {

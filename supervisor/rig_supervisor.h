@@ -242,6 +242,7 @@ class RigSupervisor {
   struct Queued {
     ModeCommand command;  // with its sender
     bool reset_estimates = false;
+    std::int64_t arrival_ns = 0;
   };
   struct Sensor {
     LoopStamp stamp;
@@ -263,6 +264,10 @@ class RigSupervisor {
   void first_sample(double t, std::int64_t now_ns);
   void controller_lost(const std::string& verdict, std::int64_t now_ns);
   void answer_pending(std::int64_t now_ns);
+  // `start` needs a fresh request (its guard): alone in the queue it waits
+  // for a step that carries one, at most kIdleCommandWaitNs; every other
+  // command, and a start with commands behind it, takes the next step.
+  bool waits_for_request(const Queued& q, bool has_request, std::int64_t now_ns) const;
   bool pending() const;  // the newest sample has not been stepped
   // Real time: the samples before the newest still waiting for their late
   // request are stepped now as misses, without an answer (one follows).

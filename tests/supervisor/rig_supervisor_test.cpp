@@ -344,6 +344,60 @@ TEST(RigSupervisor, JoiningARunningLoopGoesToStandbyAndIsOperated) {
   EXPECT_EQ(s.last().source, CommandSource::kRequest);
 }
 
+// Real time, the loop lagging: a start that arrives while samples are being
+// stepped as misses waits for the next step with a request instead of being
+// refused "no valid valve request" on a miss step (container.restart on a
+// slow host: three starts refused in a row).
+TEST(RigSupervisor, RealTimeStartWaitsForAStepWithARequest) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  s.sensor(5000);  // joined a running loop: STANDBY
+  s.command(CommandKind::kArm);
+  s.answered(5001, 1.0);
+  ASSERT_EQ(s.rig.mode(), Mode::kArmed);
+  for (std::uint64_t k = 5002; k <= 5005; ++k) s.sensor(k);  // 5002..5004 missed
+  s.command(CommandKind::kStart);
+  s.sensor(5006);  // 5005 is a miss step, its last valid request 4 ms old
+  EXPECT_EQ(s.rig.mode(), Mode::kArmed);
+  EXPECT_EQ(s.out.acks.size(), 1u);  // the start not judged yet
+  s.request(5006, 1.0);
+  EXPECT_EQ(s.rig.mode(), Mode::kRunning);
+  ASSERT_EQ(s.out.acks.size(), 2u);
+  EXPECT_TRUE(s.out.acks[1].accepted) << s.out.acks[1].reason;
+}
+
+TEST(RigSupervisor, RealTimeStartWithoutAnyRequestIsRefusedAfterTheIdleWait) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  s.sensor(5000);
+  s.command(CommandKind::kArm);
+  s.answered(5001, 1.0);
+  s.command(CommandKind::kStart);
+  std::uint64_t k = 5002;
+  for (; s.out.acks.size() < 2 && k < 5100; ++k) s.sensor(k);
+  ASSERT_EQ(s.out.acks.size(), 2u);
+  EXPECT_FALSE(s.out.acks[1].accepted);
+  EXPECT_NE(s.out.acks[1].reason.find("no valid valve request"), std::string::npos)
+      << s.out.acks[1].reason;
+  // Judged once it had waited the idle bound (one sample per ms), not later.
+  const auto waited_ms = static_cast<std::int64_t>(k - 5002);
+  EXPECT_GE(waited_ms * 1'000'000, RigSupervisor::kIdleCommandWaitNs);
+  EXPECT_LE(waited_ms * 1'000'000, RigSupervisor::kIdleCommandWaitNs + 3'000'000);
+  EXPECT_EQ(s.rig.mode(), Mode::kArmed);
+}
+
+TEST(RigSupervisor, RealTimeEstopBehindAWaitingStartIsNotDelayed) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  s.sensor(5000);
+  s.command(CommandKind::kArm);
+  s.answered(5001, 1.0);
+  s.sensor(5002);
+  s.command(CommandKind::kStart);
+  s.command(CommandKind::kEstop);
+  s.sensor(5003);  // a miss step: the start is judged (refused), the estop next
+  s.sensor(5004);
+  EXPECT_EQ(s.rig.mode(), Mode::kEstop);
+  EXPECT_EQ(s.out.acks.size(), 3u);
+}
+
 // A scenario's law_switch list goes through the supervisor as an operator's
 // switch would: handled in the step of its sample (waiting for that sample's
 // request in lockstep), acknowledged to "scenario", counted, the active law
