@@ -10,6 +10,7 @@
 
 #include "supervisor/loop_watchdog.h"
 #include "supervisor/rig_supervisor.h"
+#include "recorded_outputs.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -155,15 +156,6 @@ TEST(LoopWatchdog, OffWithoutAPeriod) {
 }
 
 // RigSupervisor with the watchdog on (period 1 ms, defaults of 10 periods).
-struct Outputs : RigOutputs {
-  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
-  void status_changed(std::int64_t) override { ++statuses; }
-  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
-  std::vector<RigValveCommand> commands;
-  int statuses = 0;
-  std::vector<RigAck> acks;
-};
-
 struct Rig {
   explicit Rig(bool lockstep)
       : rig(config::SupervisorConfig(), 10.0,
@@ -209,7 +201,7 @@ struct Rig {
   void command(CommandKind kind) {
     rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false, ""}, now);
   }
-  Outputs out;
+  test::RecordedOutputs out;
   RigSupervisor rig;
   std::int64_t now = 0;
   std::uint64_t id = 0;
@@ -343,7 +335,7 @@ TEST(RigSupervisorLoopWatchdog, ControlCaseAHealthyLoopThatEndsIsNeverLost) {
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     config::SupervisorConfig c;
-    Outputs out;
+    test::RecordedOutputs out;
     RigSupervisor rig(c, 10.0, RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300},
                       RigStart::kAutoRun, "narc", out);
     std::int64_t now = 0;

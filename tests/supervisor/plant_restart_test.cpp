@@ -12,6 +12,7 @@
 
 #include "supervisor/rig_supervisor.h"
 #include "supervisor/supervisor.h"
+#include "recorded_outputs.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -21,13 +22,6 @@ constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kT = kMs;  // the sample period
 constexpr double kU = 1.0;        // every request's current, mA
 
-struct Outputs : RigOutputs {
-  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
-  void status_changed(std::int64_t) override {}
-  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
-  std::vector<RigValveCommand> commands;
-  std::vector<RigAck> acks;
-};
 
 // The rig supervisor with its watchdog on (T = 1 ms, the default periods).
 struct Rig {
@@ -59,7 +53,7 @@ struct Rig {
   void command(CommandKind kind) {
     rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false, ""}, now);
   }
-  Outputs out;
+  test::RecordedOutputs out;
   RigSupervisor rig;
   std::int64_t now = 0;
   std::uint64_t id = 0;

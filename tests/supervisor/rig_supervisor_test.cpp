@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "supervisor/rig_supervisor.h"
+#include "recorded_outputs.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -21,15 +22,6 @@ constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kStallNs = 500 * kMs;
 constexpr double kJoinWindowS = 0.1;
 
-// Everything the RigSupervisor sends, in order.
-struct Recorded : RigOutputs {
-  void command(const RigValveCommand& c, std::int64_t) override { commands.push_back(c); }
-  void status_changed(std::int64_t) override { ++statuses; }
-  void ack(const RigAck& a, std::int64_t) override { acks.push_back(a); }
-  std::vector<RigValveCommand> commands;
-  int statuses = 0;
-  std::vector<RigAck> acks;
-};
 
 // Plant sample k at t = k T arrives at wall time k ms (plus any delay given).
 class RigScript {
@@ -79,7 +71,7 @@ class RigScript {
 
   const RigValveCommand& last() const { return out.commands.back(); }
 
-  Recorded out;
+  test::RecordedOutputs out;
   RigSupervisor rig;
   std::int64_t now = 0;
   std::uint64_t next_id = 1;
