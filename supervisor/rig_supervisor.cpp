@@ -1,6 +1,7 @@
 #include "supervisor/rig_supervisor.h"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 
 #include "supervisor/time_text.h"
@@ -256,20 +257,20 @@ void RigSupervisor::on_sensor(const SensorArrival& s, std::int64_t now_ns) {
   if (answers_alone()) answer_pending(now_ns);
 }
 
-void RigSupervisor::settle_late(std::int64_t now_ns) {
-  while (!late_.empty()) {
-    const Sensor missed = late_.front();
-    late_.pop_front();
-    if (!stepped_seq_ || *stepped_seq_ < missed.stamp.seq) step(missed, std::nullopt, now_ns);
-  }
-}
-
-void RigSupervisor::step_late(const Request& request, std::int64_t now_ns) {
-  while (!late_.empty() && late_.front().stamp.seq < request.stamp.seq) {
+void RigSupervisor::step_late_misses_before(std::uint64_t seq, std::int64_t now_ns) {
+  while (!late_.empty() && late_.front().stamp.seq < seq) {
     const Sensor missed = late_.front();
     late_.pop_front();
     step(missed, std::nullopt, now_ns);
   }
+}
+
+void RigSupervisor::settle_late(std::int64_t now_ns) {
+  step_late_misses_before(std::numeric_limits<std::uint64_t>::max(), now_ns);
+}
+
+void RigSupervisor::step_late(const Request& request, std::int64_t now_ns) {
+  step_late_misses_before(request.stamp.seq, now_ns);
   if (late_.empty() || late_.front().stamp.seq != request.stamp.seq) return;  // not waiting
   const Sensor own = late_.front();
   late_.pop_front();

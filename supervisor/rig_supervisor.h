@@ -272,6 +272,7 @@ class RigSupervisor {
   // Real time: the samples before the newest still waiting for their late
   // request are stepped now as misses, without an answer (one follows).
   void settle_late(std::int64_t now_ns);
+  void step_late_misses_before(std::uint64_t seq, std::int64_t now_ns);
   // A late request for one of them: the older ones are misses, it steps its own.
   void step_late(const Request& request, std::int64_t now_ns);
   void send(const RigValveCommand& c, std::int64_t now_ns);

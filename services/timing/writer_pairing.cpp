@@ -63,6 +63,7 @@ bool WriterPairing::producer_alive() const {
 
 void WriterPairing::writer_gone(const WriterId& w) {
   if (paired_ && *paired_ == w) paired_.reset();
+  alive_.erase(w);  // unmatched without a liveliness loss first: not alive either
 }
 
 }  // namespace ehs::services

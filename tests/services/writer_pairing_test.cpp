@@ -88,5 +88,16 @@ TEST(WriterPairing, LivelinessIsThePairedWritersAndASuccessorAliveEarlyCounts) {
   EXPECT_EQ(p.on_liveliness(successor, false), false);
 }
 
+// A writer unmatched while still counted alive (no liveliness loss came
+// first) is gone: it keeps no unpaired producer alive.
+TEST(WriterPairing, AWriterGoneWithoutALivelinessLossIsNotAliveAnyMore) {
+  WriterPairing p("ehs/valve_command", "ehs-supervisor");
+  const SampleOrigin only = writer(2, 3, "ehs-supervisor");
+  EXPECT_EQ(p.on_liveliness(only, true), true);
+  ASSERT_TRUE(p.admit(only));
+  p.writer_gone(only.writer);
+  EXPECT_FALSE(p.producer_alive());
+}
+
 }  // namespace
 }  // namespace ehs::services

@@ -340,12 +340,17 @@ TEST(RigSupervisor, JoiningARunningLoopGoesToStandbyAndIsOperated) {
 // stepped as misses waits for the next step with a request instead of being
 // refused "no valid valve request" on a miss step (container.restart on a
 // slow host: three starts refused in a row).
-TEST(RigSupervisor, RealTimeStartWaitsForAStepWithARequest) {
-  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+// Real time, joined a running loop at sample 5000 and armed on 5001.
+void join_and_arm(RigScript& s) {
   s.sensor(5000);  // joined a running loop: STANDBY
   s.command(CommandKind::kArm);
   s.answered(5001, 1.0);
   ASSERT_EQ(s.rig.mode(), Mode::kArmed);
+}
+
+TEST(RigSupervisor, RealTimeStartWaitsForAStepWithARequest) {
+  RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
+  join_and_arm(s);
   for (std::uint64_t k = 5002; k <= 5005; ++k) s.sensor(k);  // 5002..5004 missed
   s.command(CommandKind::kStart);
   s.sensor(5006);  // 5005 is a miss step, its last valid request 4 ms old
@@ -359,9 +364,7 @@ TEST(RigSupervisor, RealTimeStartWaitsForAStepWithARequest) {
 
 TEST(RigSupervisor, RealTimeStartWithoutAnyRequestIsRefusedAfterTheIdleWait) {
   RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
-  s.sensor(5000);
-  s.command(CommandKind::kArm);
-  s.answered(5001, 1.0);
+  join_and_arm(s);
   s.command(CommandKind::kStart);
   std::uint64_t k = 5002;
   for (; s.out.acks.size() < 2 && k < 5100; ++k) s.sensor(k);
@@ -378,9 +381,7 @@ TEST(RigSupervisor, RealTimeStartWithoutAnyRequestIsRefusedAfterTheIdleWait) {
 
 TEST(RigSupervisor, RealTimeEstopBehindAWaitingStartIsNotDelayed) {
   RigScript s(RigStart::kAutoRun, /*lockstep=*/false);
-  s.sensor(5000);
-  s.command(CommandKind::kArm);
-  s.answered(5001, 1.0);
+  join_and_arm(s);
   s.sensor(5002);
   s.command(CommandKind::kStart);
   s.command(CommandKind::kEstop);
