@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_started_rig.h"
+#include "ehsctl_runner.h"
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
 
@@ -26,65 +28,34 @@ using ehs::services::ChildProcess;
 
 namespace {
 
-struct Ctl {
-  std::string dir;
-  std::string domain;
-  std::string rig;
-  int n = 0;
-  ts::Output operator()(std::vector<std::string> args, double timeout_s = 30) {
-    std::vector<std::string> argv = {EHSCTL_BIN, "--domain", domain, "--rig", rig};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return ts::run(argv, dir + "/ehsctl" + std::to_string(n++) + ".log", timeout_s);
-  }
-};
+using Ctl = ts::EhsctlRunner;
 
 // The four services started by hand on `domain` with `rig_text`.
 struct Services {
   Services(const std::string& dir, const std::string& domain, const std::string& rig_text,
            double duration_s, const char* law, std::vector<std::string> controller_extra = {})
-      : dir_(dir) {
-    const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", duration_s);
-    rig = dir + "/rig.pbtxt";
+      : rig(dir + "/rig.pbtxt"),
+        procs(dir, ts::scenario_file(dir, "condition1_nominal.pbtxt", duration_s), rig, domain) {
     ts::write_text(rig, rig_text);
-    const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
-                                             "--rig", rig, "--domain", domain};
-    auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-      return ts::service_argv(svc, common, extra);
-    };
     controller_extra.insert(controller_extra.begin(), {"--controller", law});
-    sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
-                                         dir + "/sup.log");
-    ctrl = std::make_unique<ChildProcess>("ehs-controller", args("ehs-controller", controller_extra),
-                                          dir + "/ctrl.log");
-    filter = std::make_unique<ChildProcess>("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-    plant = std::make_unique<ChildProcess>(
-        "ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}), dir + "/plant.log");
+    procs.start(ts::kSupervisorService);
+    procs.start(ts::kControllerService, controller_extra);
+    procs.start(ts::kFilterService);
+    procs.start(ts::kPlantService, {"--trace-out", dir + "/plant.csv"});
+    ctrl = &procs.process(ts::kControllerService);
+    plant = &procs.process(ts::kPlantService);
   }
   ~Services() {
     ::kill(ctrl->pid(), SIGCONT);
-    for (auto* p : {plant.get(), filter.get(), ctrl.get(), sup.get()}) {
-      if (p->running()) p->stop(std::chrono::milliseconds(3000));
-    }
+    procs.stop_all(std::chrono::milliseconds(3000));
   }
-  void wait_plant(double timeout_s) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (plant->running() && std::chrono::steady_clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
+  void wait_plant(double timeout_s) { procs.wait_ended(ts::kPlantService, timeout_s); }
   // Every service's log, for a failure message.
-  std::string logs() const {
-    std::string out;
-    for (const char* name : {"plant", "filter", "ctrl", "sup"}) {
-      out += std::string("--- ") + name + ".log\n" + ts::read_text(dir_ + "/" + name + ".log");
-    }
-    return out;
-  }
-  std::string rig;
-  std::unique_ptr<ChildProcess> sup, ctrl, filter, plant;
-
- private:
-  std::string dir_;
+  std::string logs() const { return procs.logs(); }
+  const std::string rig;
+  ts::HandStartedRig procs;
+  ChildProcess* ctrl = nullptr;
+  ChildProcess* plant = nullptr;
 };
 
 bool has(const ts::Output& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
@@ -331,7 +302,7 @@ TEST(SupervisorFaults, NanRequestsAreRejectedCountedAndLatchAFault) {
   Services rig(tmp.path, "202", "clock: LOCKSTEP\n", 1.0, "narc", {"--inject-nan-at-s", "0.5"});
   Ctl ctl{tmp.path, "202", rig.rig};
   rig.wait_plant(60);
-  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  ASSERT_TRUE(rig.plant->exited_ok()) << rig.procs.log(ts::kPlantService);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ts::Output o = ctl({"--json", "status"});
   EXPECT_TRUE(has(o, "\"mode\":\"FAULT\"")) << o.text;
@@ -354,7 +325,7 @@ TEST(SupervisorFaults, AWildRequestSequenceNumberIsRejectedCountedAndTheRigKeeps
                {"--inject-seq-at-s", "0.5", "4611686018427387904"});
   Ctl ctl{tmp.path, "208", rig.rig};
   rig.wait_plant(60);
-  ASSERT_TRUE(rig.plant->exited_ok()) << ts::read_text(tmp.path + "/plant.log");
+  ASSERT_TRUE(rig.plant->exited_ok()) << rig.procs.log(ts::kPlantService);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ts::Output o = ctl({"--json", "status"});
   EXPECT_TRUE(has(o, "\"mode\":\"RUNNING\"")) << o.text;
@@ -363,7 +334,7 @@ TEST(SupervisorFaults, AWildRequestSequenceNumberIsRejectedCountedAndTheRigKeeps
   o = ctl({"misses"});
   EXPECT_TRUE(has(o, "out of sequence on ehs/valve_request: 1 samples rejected by ehs-supervisor"))
       << o.text;
-  EXPECT_NE(ts::read_text(tmp.path + "/ctrl.log").find("TEST FAULT INJECTION: one request carries seq"),
+  EXPECT_NE(rig.procs.log(ts::kControllerService).find("TEST FAULT INJECTION: one request carries seq"),
             std::string::npos);
   const auto trace = ehs::services::read_plant_trace(tmp.path + "/plant.csv");
   ASSERT_EQ(trace.size(), 1000u);

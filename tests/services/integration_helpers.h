@@ -92,16 +92,34 @@ inline Output run(const std::vector<std::string>& argv, const std::string& log,
 }
 
 // A shipped scenario with another duration (and noise), as a file in dir.
-inline std::string scenario_file(const std::string& dir, const char* shipped, double duration_s,
-                                 bool noisy = false) {
-  config::Scenario s = config::load_scenario(shipped);
-  s.set_duration_s(duration_s);
-  if (noisy) s.mutable_sensor()->set_noise_enabled(true);
+// Writes `s` as DIR/scenario.pbtxt; returns its path.
+inline std::string write_scenario(const std::string& dir, const config::Scenario& s) {
   std::string text;
   google::protobuf::TextFormat::PrintToString(s, &text);
   const std::string path = dir + "/scenario.pbtxt";
   write_text(path, text);
   return path;
+}
+
+inline std::string scenario_file(const std::string& dir, const char* shipped, double duration_s,
+                                 bool noisy = false) {
+  config::Scenario s = config::load_scenario(shipped);
+  s.set_duration_s(duration_s);
+  if (noisy) s.mutable_sensor()->set_noise_enabled(true);
+  return write_scenario(dir, s);
+}
+
+// A real-time run on a loaded host: requests that miss their period must not
+// fault it (the miss policy's own tests judge that), so misses never escalate.
+inline void never_escalate_misses(config::Scenario& s) {
+  s.mutable_supervisor()->mutable_miss_policy()->set_tolerated_misses(1'000'000);
+  s.mutable_supervisor()->mutable_miss_policy()->set_escalate_after_misses(1'000'001);
+}
+
+// The supervisor's loop watchdog: "plant lost" / "filter lost" after `periods`.
+inline void set_lost_periods(config::Scenario& s, std::uint32_t periods) {
+  s.mutable_supervisor()->mutable_loop_watchdog()->set_plant_lost_periods(periods);
+  s.mutable_supervisor()->mutable_loop_watchdog()->set_filter_lost_periods(periods);
 }
 
 // The value after `key` in `text` ("exact: M=... mu=..."), as a string.

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
 
 namespace ehs::services {
@@ -124,21 +125,14 @@ TEST(LoopIntruder, AStrangerAliveOnValveRequestsDoesNotHideASilentController) {
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 8.0);
   const std::string rig_file = dir + "/rig.pbtxt";
   ts::write_text(rig_file, "clock: REAL_TIME\n");
-  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable", "--rig",
-                                           rig_file, "--domain", kDomain};
-  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-    return ts::service_argv(svc, common, extra);
-  };
   ChildProcess intruder("security-intruder",
                         {INTRUDER_BIN, "--domain", kDomain, "--qos",
                          config::resolve_config_path("qos/ehs_qos.xml"), "--writers",
                          "ehs/valve_request"},
                         dir + "/intruder.log");
-  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
-                    dir + "/ctrl.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-  ChildProcess plant("ehs-plant", args("ehs-plant", {}), dir + "/plant.log");
+  ts::HandStartedRig services(dir, scenario, rig_file, kDomain);
+  services.start_all();
+  ChildProcess& ctrl = services.process(ts::kControllerService);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
   ::kill(ctrl.pid(), SIGSTOP);
   // Past the liveliness lease (50 ms) and the miss policy's fault.
@@ -154,11 +148,11 @@ TEST(LoopIntruder, AStrangerAliveOnValveRequestsDoesNotHideASilentController) {
   ::kill(ctrl.pid(), SIGCONT);
   ::kill(intruder.pid(), SIGTERM);
   intruder.stop(std::chrono::milliseconds(5000));
-  for (ChildProcess* p : {&plant, &filter, &ctrl, &sup}) p->stop(std::chrono::milliseconds(3000));
+  services.stop_all(std::chrono::milliseconds(3000));
   const std::string report = ts::read_text(dir + "/intruder.log");
   EXPECT_EQ(report.find("ehs/valve_request writer: matched 0,"), std::string::npos)
       << "the intruder must be matched for the test to mean anything:\n" << report;
-  const std::string sup_log = ts::read_text(dir + "/sup.log");
+  const std::string sup_log = services.log(ts::kSupervisorService);
   EXPECT_NE(sup_log.find("[FAULT]"), std::string::npos) << sup_log;
   EXPECT_NE(sup_log.find("foreign writer on ehs/valve_request"), std::string::npos) << sup_log;
   EXPECT_EQ(reset.exit_code, 0) << reset.text;

@@ -8,28 +8,21 @@
 // stays latched), after them the loop tracks again on the new plant: its
 // trace shows the requests applied and the tracking error bounded.
 // Domain 218 (the tests run serially: they share it).
-#include <signal.h>
-
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <memory>
-#include <mutex>
-#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
 #include "controller/reference_generator.h"
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
+#include "status_watch.h"
 #include "services/app/trace_files.h"
-#include "services/pubsub/dds_participant.h"
 #include "services/topics/command_source.h"
-#include "services/topics/topic_names.h"
 
 namespace ehs::services {
 namespace {
@@ -54,55 +47,6 @@ constexpr double kAppliedShare = 0.95;
 constexpr double kFreshShare = 0.5;
 constexpr std::uint32_t kLostPeriods = 1000;
 
-class StatusWatch {
- public:
-  explicit StatusWatch(const std::string& rig_text) {
-    config::RigConfig rig;
-    google::protobuf::TextFormat::ParseFromString(rig_text, &rig);
-    rig.set_domain_id(kDomainId);
-    dds_ = std::make_unique<DdsParticipant>(rig, config::resolve_config_path("qos/ehs_qos.xml"),
-                                            "plant-restart-test");
-    sub_ = dds_->subscribe<msg::SupervisorStatus>(
-        topics::kSupervisorStatus, TopicKind::kState,
-        [this](const msg::SupervisorStatus& s, std::int64_t) {
-          std::lock_guard<std::mutex> lock(mu_);
-          last_ = s;
-        });
-  }
-  std::optional<msg::SupervisorStatus> last() const {
-    std::lock_guard<std::mutex> lock(mu_);
-    return last_;
-  }
-  template <class Pred>
-  bool wait(double timeout_s, Pred pred) const {
-    const auto deadline =
-        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    do {
-      const auto s = last();
-      if (s && pred(*s)) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (std::chrono::steady_clock::now() < deadline);
-    return false;
-  }
-
- private:
-  std::unique_ptr<DdsParticipant> dds_;
-  std::unique_ptr<Subscription> sub_;
-  mutable std::mutex mu_;
-  std::optional<msg::SupervisorStatus> last_;
-};
-
-std::string describe(const std::optional<msg::SupervisorStatus>& s) {
-  if (!s) return "no status";
-  char line[640];
-  std::snprintf(line, sizeof line, "mode %d, sample %llu at t=%.3f, safe %d, fault '%s', mode '%s'",
-                static_cast<int>(s->mode()),
-                static_cast<unsigned long long>(s->last_sample_seq()), s->last_sample_time_s(),
-                s->safe_state() ? 1 : 0, s->fault_reason().to_string().c_str(),
-                s->mode_reason().to_string().c_str());
-  return line;
-}
-
 void kill_restart_and_rejoin(const char* clock) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
@@ -120,38 +64,13 @@ void kill_restart_and_rejoin(const char* clock) {
     // A loaded host pauses a real-time plant for 50-100 ms now and then: with
     // the default 50 T that is "plant lost" before the kill. The reaction time
     // is loop_watchdog_integration_test.cpp's subject; here 1 s.
-    scen.mutable_supervisor()->mutable_loop_watchdog()->set_plant_lost_periods(kLostPeriods);
-    scen.mutable_supervisor()->mutable_loop_watchdog()->set_filter_lost_periods(kLostPeriods);
-    scen.mutable_supervisor()->mutable_miss_policy()->set_tolerated_misses(1'000'000);
-    scen.mutable_supervisor()->mutable_miss_policy()->set_escalate_after_misses(1'000'001);
+    ts::set_lost_periods(scen, kLostPeriods);
+    ts::never_escalate_misses(scen);
   }
-  std::string scenario_text;
-  google::protobuf::TextFormat::PrintToString(scen, &scenario_text);
-  const std::string scenario = dir + "/scenario.pbtxt";
-  ts::write_text(scenario, scenario_text);
-  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
-                                           "--rig", rig, "--domain", kDomain};
-  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-    return ts::service_argv(svc, common, extra);
-  };
-  const std::vector<std::string> plant_args =
-      args("ehs-plant", {"--trace-out", dir + "/plant.csv"});
-  StatusWatch watch(rig_text);
-  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
-                    dir + "/ctrl.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-  auto plant = std::make_unique<ChildProcess>("ehs-plant", plant_args, dir + "/plant.log");
-  auto logs = [&] {
-    return "supervisor:\n" + ts::read_text(dir + "/sup.log") + "controller:\n" +
-           ts::read_text(dir + "/ctrl.log") + "filter:\n" + ts::read_text(dir + "/filter.log") +
-           "new plant:\n" + ts::read_text(dir + "/plant2.log");
-  };
-  auto stop_all = [&] {
-    for (ChildProcess* p : {plant.get(), &filter, &ctrl, &sup}) {
-      p->stop(std::chrono::milliseconds(5000));
-    }
-  };
+  const ts::StatusWatch watch(rig_text, kDomainId, "plant-restart-test");
+  ts::HandStartedRig services(dir, ts::write_scenario(dir, scen), rig, kDomain);
+  services.start_all({{ts::kPlantService, {"--trace-out", dir + "/plant.csv"}}});
+  auto logs = [&] { return services.logs(); };
   // `start` needs a fresh valid request in the step that handles it; a loaded
   // real-time host may have none at that moment ("no valid valve request
   // within 1500 us"): the operator tries again, and so does this test.
@@ -168,29 +87,27 @@ void kill_restart_and_rejoin(const char* clock) {
 
   ASSERT_TRUE(watch.wait(60, [](const msg::SupervisorStatus& s) {
     return s.mode() == msg::MODE_RUNNING && s.last_sample_time_s() > kFirstRunS;
-  })) << describe(watch.last()) << "\n" << logs();
+  })) << watch.describe() << "\n" << logs();
 
-  ::kill(plant->pid(), SIGKILL);
-  plant->stop(std::chrono::milliseconds(1000));  // reaps it
+  services.kill(ts::kPlantService);
   ASSERT_TRUE(watch.wait(10, [](const msg::SupervisorStatus& s) {
     return s.mode() == msg::MODE_FAULT;
-  })) << describe(watch.last()) << "\n" << logs();
+  })) << watch.describe() << "\n" << logs();
   EXPECT_EQ(watch.last()->fault_reason().to_string().rfind("plant lost", 0), 0u)
-      << describe(watch.last());
+      << watch.describe();
   const std::uint64_t forwarded_at_fault = watch.last()->commands_forwarded();
 
   // The same plant again: same arguments (its trace file is its own).
-  plant = std::make_unique<ChildProcess>(
-      "ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant2.csv"}), dir + "/plant2.log");
+  services.start(ts::kPlantService, {"--trace-out", dir + "/plant2.csv"});
   // The new run goes on (seq from 0 again), answered safe: FAULT stays latched.
   ASSERT_TRUE(watch.wait(30, [](const msg::SupervisorStatus& s) {
     return s.last_sample_time_s() > 0.5 && s.last_sample_time_s() < kFirstRunS;
-  })) << "the new plant's run never reached the supervisor: " << describe(watch.last()) << "\n"
+  })) << "the new plant's run never reached the supervisor: " << watch.describe() << "\n"
       << logs();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const msg::SupervisorStatus before_reset = *watch.last();
-  EXPECT_EQ(before_reset.mode(), msg::MODE_FAULT) << describe(before_reset);
-  EXPECT_TRUE(before_reset.safe_state()) << describe(before_reset);
+  EXPECT_EQ(before_reset.mode(), msg::MODE_FAULT) << ts::StatusWatch::describe_status(before_reset);
+  EXPECT_TRUE(before_reset.safe_state()) << ts::StatusWatch::describe_status(before_reset);
   EXPECT_EQ(before_reset.commands_forwarded(), forwarded_at_fault) << "a request reached the valve";
 
   ctl("reset");
@@ -198,15 +115,15 @@ void kill_restart_and_rejoin(const char* clock) {
   ctl("start");
   ASSERT_TRUE(watch.wait(10, [](const msg::SupervisorStatus& s) {
     return s.mode() == msg::MODE_RUNNING;
-  })) << describe(watch.last()) << "\n" << logs();
+  })) << watch.describe() << "\n" << logs();
   const double t_start = watch.last()->last_sample_time_s();
   ASSERT_TRUE(watch.wait(60, [&](const msg::SupervisorStatus& s) {
     return s.last_sample_time_s() > t_start + kRunningAgainS;
-  })) << describe(watch.last()) << "\n" << logs();
+  })) << watch.describe() << "\n" << logs();
   const msg::SupervisorStatus running = *watch.last();
-  EXPECT_EQ(running.mode(), msg::MODE_RUNNING) << describe(running);
-  EXPECT_FALSE(running.safe_state()) << describe(running);
-  stop_all();
+  EXPECT_EQ(running.mode(), msg::MODE_RUNNING) << ts::StatusWatch::describe_status(running);
+  EXPECT_FALSE(running.safe_state()) << ts::StatusWatch::describe_status(running);
+  services.stop_all();
 
   const std::vector<PlantTraceRow> trace = read_plant_trace(dir + "/plant2.csv");
   ASSERT_GT(trace.size(), before_reset.last_sample_seq()) << logs();

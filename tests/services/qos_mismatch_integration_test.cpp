@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
 #include "services/app/exit_codes.h"
 
@@ -42,20 +43,14 @@ TEST(QosMismatch, ARequestReaderThatNeverMatchesIsNamedAndEndsTheSupervisor) {
   const std::string rig = dir + "/rig.pbtxt";
   ts::write_text(rig, "timing { startup_timeout_s: 2 }\n");
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 30.0);
-  const std::vector<std::string> common = {"--scenario", scenario, "--rig", rig, "--domain", "230"};
-  auto args = [&](const char* svc, std::vector<std::string> extra) {
-    return ts::service_argv(svc, common, extra);
-  };
-  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {"--qos", bad_qos}), dir + "/sup.log");
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--qos", qos}), dir + "/ctrl.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {"--qos", qos}), dir + "/filter.log");
-  ChildProcess plant("ehs-plant", args("ehs-plant", {"--qos", qos}), dir + "/plant.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (sup.running() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ts::HandStartedRig services(dir, scenario, rig, "230");
+  ChildProcess& sup = services.start(ts::kSupervisorService, {"--qos", bad_qos});
+  for (const char* other : {ts::kControllerService, ts::kFilterService, ts::kPlantService}) {
+    services.start(other, {"--qos", qos});
   }
-  const std::string log = ts::read_text(dir + "/sup.log");
-  for (ChildProcess* p : {&plant, &filter, &ctrl, &sup}) p->stop(std::chrono::milliseconds(3000));
+  services.wait_ended(ts::kSupervisorService, 20);
+  const std::string log = services.log(ts::kSupervisorService);
+  services.stop_all(std::chrono::milliseconds(3000));
   ASSERT_TRUE(sup.poll()) << "the supervisor ran on with an unmatched input:\n" << log;
   ASSERT_TRUE(WIFEXITED(sup.status())) << sup.describe();
   EXPECT_EQ(WEXITSTATUS(sup.status()), kExitStartupTimeout) << log;

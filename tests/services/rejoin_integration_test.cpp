@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_started_rig.h"
+#include "ehsctl_runner.h"
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
 #include "services/topics/command_source.h"
@@ -41,16 +43,7 @@ std::string json_value(const std::string& text, const std::string& key) {
   return text.substr(start, end - start);
 }
 
-struct Ctl {
-  std::string dir, domain, rig;
-  int n = 0;
-  ts::Output operator()(std::vector<std::string> args, double timeout_s = 30) {
-    std::vector<std::string> argv = {EHSCTL_BIN, "--domain", domain, "--rig", rig};
-    argv.insert(argv.end(), args.begin(), args.end());
-    return ts::run(argv, dir + "/ehsctl" + std::to_string(n++) + ".log", timeout_s);
-  }
-  ts::Output status() { return (*this)({"--json", "status"}); }
-};
+using Ctl = ts::EhsctlRunner;
 
 // Polls `ehsctl --json status` until pred holds (true) or timeout_s passed.
 template <class Pred>
@@ -78,33 +71,21 @@ TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandby
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 600.0);
   const std::string rig = dir + "/rig.pbtxt";
   ts::write_text(rig, kLockstepUdp);
-  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
-                                           "--rig", rig, "--domain", domain};
-  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-    return ts::service_argv(svc, common, extra);
-  };
-  auto sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
-                                            dir + "/sup.log");
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
-                    dir + "/ctrl.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}),
-                     dir + "/plant.log");
+  ts::HandStartedRig services(dir, scenario, rig, domain);
+  services.start_all({{ts::kPlantService, {"--trace-out", dir + "/plant.csv"}}});
   Ctl ctl{dir, domain, rig};
   ts::Output o;
 
   // Auto-run from sample 0, well past the 0.1 s join window.
   ASSERT_TRUE(wait_status(ctl, 60, [](const std::string& t) {
     return json_value(t, "mode") == "RUNNING" && number(t, "last_sample_time_s") > 1.0;
-  }, &o)) << o.text << ts::read_text(dir + "/sup.log");
+  }, &o)) << o.text << services.logs();
 
-  ::kill(sup->pid(), SIGKILL);
-  sup->stop(std::chrono::milliseconds(1000));  // reaps it
-  sup = std::make_unique<ChildProcess>("ehs-supervisor", args("ehs-supervisor", {}),
-                                       dir + "/sup2.log");
+  services.kill(ts::kSupervisorService);
+  services.start(ts::kSupervisorService);
   ASSERT_TRUE(wait_status(ctl, 30, [](const std::string& t) {
     return json_value(t, "mode") == "STANDBY";
-  }, &o)) << o.text << ts::read_text(dir + "/sup2.log");
+  }, &o)) << o.text << services.log(ts::kSupervisorService);
   EXPECT_NE(json_value(o.text, "mode_reason").find("joined a running loop at t="),
             std::string::npos) << o.text;
   EXPECT_NE(json_value(o.text, "mode_reason").find("; arm and start with ehsctl"),
@@ -119,8 +100,8 @@ TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandby
   EXPECT_EQ(json_value(o.text, "commands_forwarded"), "0") << o.text;
   const double k_held = number(o.text, "last_sample_seq");
   EXPECT_GT(k_held, k_standby) << o.text;
-  EXPECT_NE(ts::read_text(dir + "/sup2.log").find("mode STANDBY: joined a running loop"),
-            std::string::npos) << ts::read_text(dir + "/sup2.log");
+  EXPECT_NE(services.log(ts::kSupervisorService).find("mode STANDBY: joined a running loop"),
+            std::string::npos) << services.log(ts::kSupervisorService);
 
   o = ctl({"arm"});
   EXPECT_EQ(o.exit_code, 0) << o.text;
@@ -130,7 +111,7 @@ TEST(RejoinIntegration, SupervisorRestartedIntoARunningLockstepRigWaitsInStandby
     return json_value(t, "mode") == "RUNNING" && number(t, "commands_forwarded") > 100;
   }, &o)) << o.text;
 
-  for (ChildProcess* p : {&plant, &filter, &ctrl, sup.get()}) p->stop(std::chrono::milliseconds(5000));
+  services.stop_all();
   const auto trace = ehs::services::read_plant_trace(dir + "/plant.csv");
   ASSERT_GT(trace.size(), static_cast<std::size_t>(k_held)) << "plant trace too short";
   for (std::size_t k = static_cast<std::size_t>(k_standby); k <= static_cast<std::size_t>(k_held);
@@ -150,33 +131,27 @@ TEST(RejoinIntegration, AServiceWithoutAnyPeerLeftExitsWithTheCutOffCode) {
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 60.0);
   const std::string rig = dir + "/rig.pbtxt";
   ts::write_text(rig, std::string(kLockstepUdp) + "timing { exit_when_cut_off_s: 0.5 }\n");
-  const std::vector<std::string> common = {"--scenario", scenario, "--rig", rig,
-                                           "--domain", domain};
-  std::vector<std::string> fa = {ts::bin("ehs-filter")};
-  fa.insert(fa.end(), common.begin(), common.end());
-  std::vector<std::string> pa = {ts::bin("ehs-plant")};
-  pa.insert(pa.end(), common.begin(), common.end());
-  ChildProcess filter("ehs-filter", fa, dir + "/filter.log");
-  ChildProcess plant("ehs-plant", pa, dir + "/plant.log");
+  ts::HandStartedRig services(dir, scenario, rig, domain);
+  ChildProcess& filter = services.start(ts::kFilterService);
+  services.start(ts::kPlantService);
   // The plant re-sends sample 0 (nobody answers): the filter has its input.
   // Matching takes tens of milliseconds; 3 s leaves room for a busy host.
   std::this_thread::sleep_for(std::chrono::seconds(3));
-  ASSERT_TRUE(filter.running()) << ts::read_text(dir + "/filter.log");
-  ::kill(plant.pid(), SIGKILL);
-  plant.stop(std::chrono::milliseconds(1000));
+  ASSERT_TRUE(filter.running()) << services.log(ts::kFilterService);
+  services.kill(ts::kPlantService);
   // Participant lease (1 s) + 0.5 s; bounded well above.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (filter.running() && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  ASSERT_FALSE(filter.running()) << ts::read_text(dir + "/filter.log");
+  ASSERT_FALSE(filter.running()) << services.log(ts::kFilterService);
   ASSERT_TRUE(filter.poll() && WIFEXITED(filter.status())) << filter.describe();
-  EXPECT_EQ(WEXITSTATUS(filter.status()), 5) << ts::read_text(dir + "/filter.log");
-  EXPECT_NE(ts::read_text(dir + "/filter.log")
+  EXPECT_EQ(WEXITSTATUS(filter.status()), 5) << services.log(ts::kFilterService);
+  EXPECT_NE(services.log(ts::kFilterService)
                 .find("ehs-filter: every input and output has been unmatched for 0.5 s (network "
                       "cut?); exiting with code 5 so the restart policy starts a fresh participant"),
             std::string::npos)
-      << ts::read_text(dir + "/filter.log");
+      << services.log(ts::kFilterService);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
 #include "kill_helpers.h"
 #include "participant_watcher.h"
@@ -106,32 +107,26 @@ TEST(RigIntegration, LateStartedControllerJoinsAndTheRigProceeds) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition2_sudden_load.pbtxt", 2.0);
+  const std::string rig = dir + "/rig.pbtxt";
+  ts::write_text(rig, "");  // the defaults
   const std::string domain = "155";
-  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable",
-                                           "--domain", domain};
-  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-    return ts::service_argv(svc, common, extra);
-  };
-  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/late.csv"}),
-                     dir + "/plant.log");
+  ts::HandStartedRig services(dir, scenario, rig, domain);
+  services.start(ts::kSupervisorService);
+  services.start(ts::kFilterService);
+  ChildProcess& plant = services.start(ts::kPlantService, {"--trace-out", dir + "/late.csv"});
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   EXPECT_TRUE(plant.running()) << "the plant must wait for the chain";
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
-                    dir + "/ctrl.log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (plant.running() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_TRUE(plant.exited_ok()) << plant.describe() << "\n" << ts::read_text(dir + "/plant.log");
-  for (ChildProcess* p : {&sup, &filter, &ctrl}) {
-    p->stop(std::chrono::milliseconds(5000));
-    EXPECT_TRUE(p->exited_ok()) << p->name() << " " << p->describe();
+  services.start(ts::kControllerService, {"--controller", "narc"});
+  services.wait_ended(ts::kPlantService, 60);
+  ASSERT_TRUE(plant.exited_ok()) << plant.describe() << "\n" << services.logs();
+  for (const char* name : {ts::kSupervisorService, ts::kFilterService, ts::kControllerService}) {
+    ChildProcess& p = services.process(name);
+    p.stop(std::chrono::milliseconds(5000));
+    EXPECT_TRUE(p.exited_ok()) << p.name() << " " << p.describe();
   }
   // Sample 0 was re-sent while the controller was missing, and answered from the cache.
-  EXPECT_GT(ts::count_before(ts::read_text(dir + "/filter.log"), " duplicate"), 0)
-      << ts::read_text(dir + "/filter.log");
+  EXPECT_GT(ts::count_before(services.log(ts::kFilterService), " duplicate"), 0)
+      << services.log(ts::kFilterService);
 
   // The same scenario through the launcher, everything started at once.
   const ts::Output normal = ts::run({ts::bin("ehs-rig"), "run", scenario, "--domain", domain,

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "node_test_support.h"
+
 #include "config/config_loader.h"
 #include "services/nodes/controller_node.h"
 #include "services/nodes/filter_node.h"
@@ -33,16 +35,10 @@ config::Scenario scenario_for(const char* file, bool noisy, double duration_s) {
 }
 
 // The rig on one bus. Handlers can be cut to simulate a dead process.
-struct Rig {
+struct Rig : testing_support::LoopNodes {
   Rig(const config::Scenario& scenario, const config::RigConfig& rig_config, const char* law,
       bool controller_joins = true)
-      : settings(make_loop_settings(scenario, rig_config)),
-        plant(scenario, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
-        filter(scenario, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(scenario, settings, control::parse_law(law), bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
-        supervisor(scenario, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
-                   bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus)) {
-    controller.keep_trace(true);
+      : LoopNodes(scenario, rig_config, law) {
     bus.subscribe<msg::SensorSample>(
         topics::kSensorSample, [this](const msg::SensorSample& m, std::int64_t now) {
           filter.on_sensor(m, now);
@@ -80,12 +76,6 @@ struct Rig {
         });
   }
 
-  InMemoryBus bus;
-  LoopSettings settings;
-  PlantNode plant;
-  FilterNode filter;
-  ControllerNode controller;
-  SupervisorNode supervisor;
   bool controller_dead = false;
   std::vector<msg::ValveRequest>* delayed_requests = nullptr;
 };

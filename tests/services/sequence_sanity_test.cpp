@@ -20,6 +20,7 @@
 #include "services/pubsub/in_memory_bus.h"
 #include "services/topics/topic_names.h"
 #include "sim/closed_loop.h"
+#include "node_test_support.h"
 
 namespace ehs::services {
 namespace {
@@ -27,26 +28,13 @@ namespace {
 constexpr std::uint64_t kWild = 1ull << 62;
 constexpr std::uint64_t kWildAt = 300;  // the sample whose first delivery goes wild
 
-config::Scenario scenario() {
-  config::Scenario s = config::load_scenario("condition1_nominal.pbtxt");
-  config::apply_gains_preset(config::gains_preset_file("stable"), &s);
-  s.set_duration_s(1.0);
-  return s;
-}
+config::Scenario scenario() { return testing_support::stable_condition1(1.0); }
 
 // The four nodes on one bus. Each subscriber of `wild_topic` gets its first
 // copy of sample kWildAt with seq 2^62 (same stamp otherwise); re-sends are true.
-struct WildRig {
+struct WildRig : testing_support::LoopNodes {
   WildRig(const config::Scenario& s, std::string topic)
-      : wild_topic(std::move(topic)),
-        settings(make_loop_settings(s, config::RigConfig())),
-        plant(s, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
-        filter(s, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(s, settings, control::parse_law("narc"),
-                   bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
-        supervisor(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
-                   bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus)) {
-    controller.keep_trace(true);
+      : LoopNodes(s, config::RigConfig(), "narc"), wild_topic(std::move(topic)) {
     bus.subscribe<msg::SensorSample>(topics::kSensorSample,
                                      [this](const msg::SensorSample& m, std::int64_t now) {
                                        filter.on_sensor(wild(m, topics::kSensorSample, 0), now);
@@ -104,12 +92,6 @@ struct WildRig {
 
   std::string wild_topic;
   std::set<int> gone_wild;
-  InMemoryBus bus;
-  LoopSettings settings;
-  PlantNode plant;
-  FilterNode filter;
-  ControllerNode controller;
-  SupervisorNode supervisor;
 };
 
 void expect_sim_result(WildRig& rig, const config::Scenario& s) {

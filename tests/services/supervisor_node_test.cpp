@@ -29,16 +29,9 @@ config::Scenario scenario(double duration_s) {
 }
 
 // The four nodes on one bus, the controller following the supervisor's status.
-struct Rig {
+struct Rig : testing_support::LoopNodes {
   Rig(const config::Scenario& s, SupervisorStart start, const char* law)
-      : settings(make_loop_settings(s, config::RigConfig())),
-        plant(s, settings, bus.publisher<msg::SensorSample>(topics::kSensorSample)),
-        filter(s, settings, bus.publisher<msg::FilteredState>(topics::kFilteredState)),
-        controller(s, settings, control::parse_law(law), bus.publisher<msg::ValveRequest>(topics::kValveRequest)),
-        supervisor(s, settings, bus.publisher<msg::ValveCommand>(topics::kValveCommand),
-                   bus.publisher<msg::SupervisorStatus>(topics::kSupervisorStatus), start,
-                   &bus.publisher<msg::ModeAck>(topics::kModeAck)) {
-    controller.keep_trace(true);
+      : LoopNodes(s, config::RigConfig(), law, start) {
     bus.subscribe<msg::SensorSample>(topics::kSensorSample,
                                      [this](const msg::SensorSample& m, std::int64_t now) {
                                        filter.on_sensor(m, now);
@@ -95,12 +88,6 @@ struct Rig {
     return acks.empty() ? msg::ModeAck() : acks.back();
   }
 
-  InMemoryBus bus;
-  LoopSettings settings;
-  PlantNode plant;
-  FilterNode filter;
-  ControllerNode controller;
-  SupervisorNode supervisor;
   std::vector<msg::ValveCommand> commands;
   std::vector<msg::ModeAck> acks;
   std::optional<msg::SupervisorStatus> status;

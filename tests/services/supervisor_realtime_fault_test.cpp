@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
 #include "services/app/trace_files.h"
 #include "services/topics/command_source.h"
@@ -25,27 +26,16 @@ TEST(SupervisorRealTime, StoppedControllerGoesSafeWithin10MsAndTheFaultLatches) 
   const std::string& dir = tmp.path;
   const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 3.0);
   ts::write_text(dir + "/rig.pbtxt", "clock: REAL_TIME\n");
-  const std::vector<std::string> common = {"--scenario", scenario, "--gains", "stable", "--rig",
-                                           dir + "/rig.pbtxt", "--domain", "204"};
-  auto args = [&](const char* svc, const std::vector<std::string>& extra) {
-    return ts::service_argv(svc, common, extra);
-  };
-  ChildProcess sup("ehs-supervisor", args("ehs-supervisor", {}), dir + "/sup.log");
-  ChildProcess ctrl("ehs-controller", args("ehs-controller", {"--controller", "narc"}),
-                    dir + "/ctrl.log");
-  ChildProcess filter("ehs-filter", args("ehs-filter", {}), dir + "/filter.log");
-  ChildProcess plant("ehs-plant", args("ehs-plant", {"--trace-out", dir + "/plant.csv"}),
-                     dir + "/plant.log");
+  ts::HandStartedRig services(dir, scenario, dir + "/rig.pbtxt", "204");
+  services.start_all({{ts::kPlantService, {"--trace-out", dir + "/plant.csv"}}});
+  ChildProcess& ctrl = services.process(ts::kControllerService);
   std::this_thread::sleep_for(std::chrono::milliseconds(2000));
   ::kill(ctrl.pid(), SIGSTOP);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (plant.running() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  services.wait_ended(ts::kPlantService, 30);
   ::kill(ctrl.pid(), SIGCONT);
-  ASSERT_TRUE(plant.exited_ok()) << ts::read_text(dir + "/plant.log");
-  for (ChildProcess* p : {&filter, &ctrl, &sup}) p->stop(std::chrono::milliseconds(3000));
-  const std::string sup_log = ts::read_text(dir + "/sup.log");
+  ASSERT_TRUE(services.process(ts::kPlantService).exited_ok()) << services.logs();
+  services.stop_all(std::chrono::milliseconds(3000));
+  const std::string sup_log = services.log(ts::kSupervisorService);
   EXPECT_NE(sup_log.find("safe state: controller stale"), std::string::npos) << sup_log;
   EXPECT_NE(sup_log.find("[FAULT]"), std::string::npos) << sup_log;
 

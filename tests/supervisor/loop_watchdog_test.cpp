@@ -10,7 +10,7 @@
 
 #include "supervisor/loop_watchdog.h"
 #include "supervisor/rig_supervisor.h"
-#include "recorded_outputs.h"
+#include "scripted_rig.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -156,55 +156,9 @@ TEST(LoopWatchdog, OffWithoutAPeriod) {
 }
 
 // RigSupervisor with the watchdog on (period 1 ms, defaults of 10 periods).
-struct Rig {
+struct Rig : test::ScriptedRig {
   explicit Rig(bool lockstep)
-      : rig(config::SupervisorConfig(), 10.0,
-            RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}, RigStart::kAutoRun, "narc",
-            out) {}
-  static LoopStamp stamp(std::uint64_t k) {
-    return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
-  }
-  // repeat: a lockstep re-send of the pending sample (the node's duplicate).
-  void sensor(std::uint64_t k, bool repeat = false) {
-    plant::SensorSample m;
-    m.seq = k;
-    m.t = stamp(k).sample_time_s;
-    m.p1 = test::kNominalP1;
-    m.p2 = test::kNominalP2;
-    rig.on_sensor(SensorArrival{stamp(k), m, repeat}, now);
-  }
-  void request(std::uint64_t k, double u) {
-    RequestArrival r;
-    r.stamp = stamp(k);
-    r.u_ma = u;
-    r.law = "narc";
-    rig.on_request(r, now);
-  }
-  // k samples of a healthy loop, one per ms: sensor, filtered, request, poll.
-  void run(std::uint64_t n) {
-    for (std::uint64_t k = 0; k < n; ++k, now += kT) {
-      sensor(k);
-      rig.on_filtered(k, now);
-      request(k, 1.0);
-      rig.poll(now + kT / 2);
-    }
-  }
-  // Polls each period until the mode is FAULT; the wall time it took, or -1.
-  std::int64_t until_fault(std::int64_t limit) {
-    const std::int64_t from = now;
-    for (; now - from <= limit; now += kT) {
-      rig.poll(now);
-      if (rig.mode() == Mode::kFault) return now - from;
-    }
-    return -1;
-  }
-  void command(CommandKind kind) {
-    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false, ""}, now);
-  }
-  test::RecordedOutputs out;
-  RigSupervisor rig;
-  std::int64_t now = 0;
-  std::uint64_t id = 0;
+      : ScriptedRig(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}) {}
 };
 
 // The bound with the default config: real time 50 T; lockstep at least the
@@ -215,7 +169,7 @@ TEST(RigSupervisorLoopWatchdog, DeadPlantLatchesPlantLostWithinTheBoundAndStartI
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     Rig r(lockstep);
-    r.run(200);
+    r.run(0, 200);
     ASSERT_EQ(r.rig.mode(), Mode::kRunning);
     const std::int64_t took = r.until_fault(1000 * kMs);
     ASSERT_GE(took, 0) << "no fault";
@@ -255,7 +209,7 @@ TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     Rig r(lockstep);
-    r.run(200);
+    r.run(0, 200);
     // The filter dies: sensor samples go on (real time: every period; lockstep:
     // the pending one), no filtered state, so no request either.
     const std::int64_t from = r.now;
@@ -286,7 +240,7 @@ TEST(RigSupervisorLoopWatchdog, ALockstepPlantPausedByTheHostForAHundredMsIsNotL
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     Rig r(lockstep);
-    r.run(200);
+    r.run(0, 200);
     for (std::int64_t paused = 0; paused < 100 * kMs; paused += kT) {
       r.now += kT;
       r.rig.poll(r.now);
@@ -306,7 +260,7 @@ TEST(RigSupervisorLoopWatchdog, LockstepFilterThatAnswersNoReSendIsLostNotTheCon
   for (bool filter_alive : {false, true}) {
     SCOPED_TRACE(filter_alive ? "filter alive, controller silent" : "filter killed");
     Rig r(true);
-    r.run(200);
+    r.run(0, 200);
     const std::int64_t from = r.now;
     r.sensor(200);
     r.rig.on_filtered(200, r.now);  // reached the supervisor; the controller never got it
@@ -334,28 +288,11 @@ TEST(RigSupervisorLoopWatchdog, LockstepFilterThatAnswersNoReSendIsLostNotTheCon
 TEST(RigSupervisorLoopWatchdog, ControlCaseAHealthyLoopThatEndsIsNeverLost) {
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
-    config::SupervisorConfig c;
-    test::RecordedOutputs out;
-    RigSupervisor rig(c, 10.0, RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300},
-                      RigStart::kAutoRun, "narc", out);
-    std::int64_t now = 0;
-    for (std::uint64_t k = 0; k < 300; ++k, now += kT) {
-      plant::SensorSample m;
-      m.seq = k;
-      m.t = Rig::stamp(k).sample_time_s;
-      m.p1 = test::kNominalP1;
-      m.p2 = test::kNominalP2;
-      rig.on_sensor(SensorArrival{Rig::stamp(k), m, false}, now);
-      rig.on_filtered(k, now);
-      RequestArrival q;
-      q.stamp = Rig::stamp(k);
-      q.u_ma = 1.0;
-      q.law = "narc";
-      rig.on_request(q, now);
-      rig.poll(now + kT / 2);
-    }
-    for (int i = 0; i < 1000; ++i, now += kT) rig.poll(now);  // the run ended: nothing is owed
-    EXPECT_EQ(rig.mode(), Mode::kRunning) << rig.fault_reason();
+    // A run of 300 samples.
+    test::ScriptedRig r(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300});
+    r.run(0, 300);
+    for (int i = 0; i < 1000; ++i, r.now += kT) r.rig.poll(r.now);  // the run ended: nothing is owed
+    EXPECT_EQ(r.rig.mode(), Mode::kRunning) << r.rig.fault_reason();
   }
 }
 

@@ -12,7 +12,7 @@
 
 #include "supervisor/rig_supervisor.h"
 #include "supervisor/supervisor.h"
-#include "recorded_outputs.h"
+#include "scripted_rig.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -24,40 +24,12 @@ constexpr double kU = 1.0;        // every request's current, mA
 
 
 // The rig supervisor with its watchdog on (T = 1 ms, the default periods).
-struct Rig {
+struct Rig : test::ScriptedRig {
   explicit Rig(bool lockstep)
-      : rig(config::SupervisorConfig(), 10.0,
-            RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}, RigStart::kAutoRun, "narc",
-            out) {}
-  LoopStamp stamp(std::uint64_t k) const {
-    return {k, static_cast<double>(k) * test::kSampleTime, now, run_id};
+      : ScriptedRig(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}) {
+    run_id = 1;
   }
-  // Samples from..from+n-1 of a healthy loop, one per ms: sensor, filtered, request, poll.
-  void run(std::uint64_t from, std::uint64_t n) {
-    for (std::uint64_t k = from; k < from + n; ++k, now += kT) {
-      plant::SensorSample m;
-      m.seq = k;
-      m.t = stamp(k).sample_time_s;
-      m.p1 = test::kNominalP1;
-      m.p2 = test::kNominalP2;
-      rig.on_sensor(SensorArrival{stamp(k), m, false}, now);
-      rig.on_filtered(k, now);
-      RequestArrival r;
-      r.stamp = stamp(k);
-      r.u_ma = kU;
-      r.law = "narc";
-      rig.on_request(r, now);
-      rig.poll(now + kT / 2);
-    }
-  }
-  void command(CommandKind kind) {
-    rig.on_command(RigCommand{++id, static_cast<std::uint32_t>(kind), "", "test", false, ""}, now);
-  }
-  test::RecordedOutputs out;
-  RigSupervisor rig;
-  std::int64_t now = 0;
-  std::uint64_t id = 0;
-  std::uint64_t run_id = 1;
+  void run(std::uint64_t from, std::uint64_t n) { ScriptedRig::run(from, n, kU); }
 };
 
 TEST(RigSupervisorPlantRestart, NewRunIsSteppedSafeUntilResetArmStartThenTheRequestsReachIt) {

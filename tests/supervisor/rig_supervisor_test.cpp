@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "supervisor/rig_supervisor.h"
-#include "recorded_outputs.h"
+#include "scripted_rig.h"
 #include "supervisor_script.h"
 
 namespace ehs::supervisor {
@@ -24,57 +24,13 @@ constexpr double kJoinWindowS = 0.1;
 
 
 // Plant sample k at t = k T arrives at wall time k ms (plus any delay given).
-class RigScript {
+class RigScript : public test::ScriptedRig {
  public:
   explicit RigScript(RigStart start = RigStart::kAutoRun, bool lockstep = true,
                      const config::SupervisorConfig& config = config::SupervisorConfig(),
                      std::uint32_t late_answer_periods = 0)
-      : rig(config, 10.0,
-            RigTimingSettings{lockstep, kStallNs, kJoinWindowS, 0, 0, late_answer_periods}, start,
-            "narc", out) {}
-
-  static LoopStamp stamp(std::uint64_t k) {
-    return {k, static_cast<double>(k) * test::kSampleTime, static_cast<std::int64_t>(k) * kMs};
-  }
-
-  void sensor(std::uint64_t k, bool repeat = false) {
-    plant::SensorSample m;
-    m.seq = k;
-    m.t = stamp(k).sample_time_s;
-    m.p1 = test::kNominalP1;
-    m.p2 = test::kNominalP2;
-    now = std::max(now, stamp(k).origin_time_ns);
-    rig.on_sensor(SensorArrival{stamp(k), m, repeat}, now);
-  }
-
-  void request(std::uint64_t k, double u, bool repeat = false, std::string law = "narc") {
-    RequestArrival r;
-    r.stamp = stamp(k);
-    r.u_ma = u;
-    r.law = std::move(law);
-    r.finite = std::isfinite(u);
-    r.repeat = repeat;
-    rig.on_request(r, now);
-  }
-
-  // Sample k and the request answering it (auto-run: sample 0 starts the run).
-  void answered(std::uint64_t k, double u) {
-    sensor(k);
-    request(k, u);
-  }
-
-  void command(CommandKind kind, std::string law = {}) {
-    rig.on_command(RigCommand{next_id++, static_cast<std::uint32_t>(kind), std::move(law), "test",
-                              false, ""},
-                   now);
-  }
-
-  const RigValveCommand& last() const { return out.commands.back(); }
-
-  test::RecordedOutputs out;
-  RigSupervisor rig;
-  std::int64_t now = 0;
-  std::uint64_t next_id = 1;
+      : ScriptedRig(RigTimingSettings{lockstep, kStallNs, kJoinWindowS, 0, 0, late_answer_periods},
+                    start, config) {}
 };
 
 TEST(RigPhase, TransitionTable) {
@@ -247,7 +203,7 @@ TEST(RigSupervisor, TooLateRequestIsDroppedNonFiniteOneIsPairedAndRejected) {
   s.answered(0, 1.0);
   s.sensor(1);
   RequestArrival late;
-  late.stamp = RigScript::stamp(1);
+  late.stamp = s.stamp(1);
   late.u_ma = 2.0;
   late.too_late = true;
   s.rig.on_request(late, s.now);
