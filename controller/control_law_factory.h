@@ -27,6 +27,9 @@ struct ControlLawEntry {
   const config::RobustGains* (*robust_gains)(const config::ControllerConfig& config);
 };
 
+// The law a run uses when none is named (the paper's subject).
+inline constexpr LawId kDefaultLaw = LawId::kNarc;
+
 // Every law, in id order.
 const std::vector<ControlLawEntry>& control_laws();
 
@@ -35,6 +38,7 @@ const ControlLawEntry* find_law(std::string_view name);
 const ControlLawEntry* find_law_id(std::uint32_t id);  // a wire value
 const ControlLawEntry& law_entry(LawId id);
 inline std::string_view law_name(LawId id) { return law_entry(id).name; }
+inline std::string default_law_name() { return std::string(law_name(kDefaultLaw)); }
 
 // "pid, drc, narc"; as a list, for a command line's choice of values.
 std::string known_law_names();

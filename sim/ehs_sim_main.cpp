@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
                      "Write each case's recording and the figures (PNG) into this directory");
 
   std::string scenario_file = "condition1_nominal.pbtxt";
-  std::string law = "narc";
+  std::string law = ehs::control::default_law_name();
   std::string out_file;
   bool noise = false;
   auto* run = app.add_subcommand("run", "Run one scenario and write its per-sample trace");

@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "controller/control_law_factory.h"
+
 namespace ehs::services {
 
 struct ServiceOptions {
@@ -18,7 +20,7 @@ struct ServiceOptions {
   std::string qos;            // overrides the rig config's qos_profile_file
   double duration_s = 0;      // wall-clock limit, 0 = none
   std::string trace_out;      // plant, controller: the run record for ehs-rig
-  std::string law = "narc";   // controller (and the recorder's header)
+  std::string law = control::default_law_name();   // controller (and the recorder's header)
   std::string health_file;    // touched while healthy (see ServiceReporter), "" = none
   std::string keystore;       // non-empty: DDS-Security on with this keystore (docs/security.md)
   std::string identity;       // overrides the rig config's security identity

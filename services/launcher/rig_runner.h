@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/control_law_factory.h"
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_rig.pb.h"
 #include "idl/ehs_topics.h"
@@ -37,7 +38,7 @@ class RigFailure : public std::runtime_error {
 
 struct RigRunRequest {
   config::Scenario scenario;  // effective: gains and noise already applied
-  std::string law = "narc";
+  std::string law = control::default_law_name();
   config::RigConfig rig;      // effective: domain override applied
   std::string qos_file;       // resolved path
   std::string bin_dir;        // where ehs-plant & co. are

@@ -61,7 +61,7 @@ constexpr std::chrono::milliseconds kGuardianGrace{5000};
 int main(int argc, char** argv) {
   CLI::App app{"ehs-rig: run the distributed EHS rig (four processes over Fast DDS) on this machine"};
   app.require_subcommand(1);
-  std::string scenario_file, law = "narc", gains = "stable", rig_file = svc::kDefaultRigFile;
+  std::string scenario_file, law = ehs::control::default_law_name(), gains = "stable", rig_file = svc::kDefaultRigFile;
   std::string qos, out_file, keep, record_file, record_dir;
   int domain = -1;
   bool noise = false, json = false;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/control_law_factory.h"
 #include "idl/ehs_config.pb.h"
 #include "idl/ehs_rig.pb.h"
 #include "recording/run_info.h"
@@ -18,7 +19,7 @@ namespace ehs::services::recorder {
 struct RigRunInfo {
   std::string software_version;
   std::int64_t start_time_unix_ns = 0;
-  std::string law = "narc";
+  std::string law = control::default_law_name();
   std::string gains_preset;
   std::string label;  // empty = "<law> <scenario name> (rig)"
 };
