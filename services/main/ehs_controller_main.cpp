@@ -27,6 +27,7 @@
 #include "services/app/service_main.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/controller_node.h"
+#include "services/pubsub/node_input.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
@@ -76,22 +77,10 @@ int run_controller(const ServiceOptions& o, const ServiceConfig& c,
   auto status = dds.subscribe<msg::SupervisorStatus>(
       topics::kSupervisorStatus, TopicKind::kState,
       [&node](const msg::SupervisorStatus& m, std::int64_t now) { node.on_status(m, now); });
-  ReaderEvents ev;
-  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
-    node.on_filtered_liveliness(w, a, now);
-  };
-  ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
-    node.on_filtered_deadline(n, now);
-  };
-  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_filtered_writer_gone(w, now);
-  };
-  auto in = dds.subscribe_from<msg::FilteredState>(
-      topics::kFilteredState, TopicKind::kLoop,
-      [&node](const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_filtered(m, from, now);
-      },
-      ev);
+  auto in = subscribe_node_input<msg::FilteredState>(
+      dds, topics::kFilteredState, TopicKind::kLoop, node,
+      {&ControllerNode::on_filtered, &ControllerNode::on_filtered_liveliness,
+       &ControllerNode::on_filtered_deadline, &ControllerNode::on_filtered_writer_gone});
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*in);
   cut_off.output(*out);

@@ -10,6 +10,7 @@
 #include "services/app/service_loop.h"
 #include "services/app/service_main.h"
 #include "services/nodes/filter_node.h"
+#include "services/pubsub/node_input.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
@@ -26,22 +27,10 @@ int run_filter(const ServiceOptions& o, const ServiceConfig& c) {
   ServiceReporter report(dds, kName, o.health_file);
   auto out = dds.publisher<msg::FilteredState>(topics::kFilteredState, TopicKind::kLoop);
   FilterNode node(c.scenario, c.settings, *out);
-  ReaderEvents ev;
-  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
-    node.on_sensor_liveliness(w, a, now);
-  };
-  ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
-    node.on_sensor_deadline(n, now);
-  };
-  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_sensor_writer_gone(w, now);
-  };
-  auto in = dds.subscribe_from<msg::SensorSample>(
-      topics::kSensorSample, TopicKind::kLoop,
-      [&node](const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_sensor(m, from, now);
-      },
-      ev);
+  auto in = subscribe_node_input<msg::SensorSample>(
+      dds, topics::kSensorSample, TopicKind::kLoop, node,
+      {&FilterNode::on_sensor, &FilterNode::on_sensor_liveliness, &FilterNode::on_sensor_deadline,
+       &FilterNode::on_sensor_writer_gone});
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*in);
   cut_off.output(*out);

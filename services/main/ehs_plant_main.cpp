@@ -18,6 +18,7 @@
 #include "services/app/stop_signal.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/plant_node.h"
+#include "services/pubsub/node_input.h"
 #include "services/timing/run_epoch.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
@@ -67,22 +68,10 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   node.set_trace_sink(trace ? std::function<void(const PlantTraceRow&)>(
                                   [&trace](const PlantTraceRow& r) { trace->append(r); })
                             : nullptr);
-  ReaderEvents ev;
-  ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool alive, std::int64_t now) {
-    node.on_command_liveliness(w, alive, now);
-  };
-  ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
-    node.on_command_deadline(n, now);
-  };
-  ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_command_writer_gone(w, now);
-  };
-  auto commands = dds.subscribe_from<msg::ValveCommand>(
-      topics::kValveCommand, TopicKind::kLoop,
-      [&node](const msg::ValveCommand& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_command(m, from, now);
-      },
-      ev);
+  auto commands = subscribe_node_input<msg::ValveCommand>(
+      dds, topics::kValveCommand, TopicKind::kLoop, node,
+      {&PlantNode::on_command, &PlantNode::on_command_liveliness, &PlantNode::on_command_deadline,
+       &PlantNode::on_command_writer_gone});
   report.state(msg::LIFECYCLE_ACTIVE, s.lockstep ? "lockstep" : "real time");
 
   // run: the start-up handshake on sample 0 (both clocks), then lockstep

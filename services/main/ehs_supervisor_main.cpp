@@ -15,6 +15,7 @@
 #include "services/app/service_loop.h"
 #include "services/app/service_main.h"
 #include "services/nodes/supervisor_node.h"
+#include "services/pubsub/node_input.h"
 #include "services/timing/topic_monitor.h"
 #include "services/timing/wall_clock.h"
 #include "services/topics/topic_names.h"
@@ -39,47 +40,18 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
                       c.rig.supervisor_auto_run() ? SupervisorStart::kAutoRun
                                                   : SupervisorStart::kOperated,
                       acks.get(), c.rig.timing().auto_run_join_window_s());
-  ReaderEvents req_ev;
-  req_ev.on_liveliness = [&node](const ehs::services::SampleOrigin& w, bool a, std::int64_t now) {
-    node.on_request_liveliness(w, a, now);
-  };
-  req_ev.on_deadline_missed = [&node](std::uint64_t n, std::int64_t now) {
-    node.on_request_deadline(n, now);
-  };
-  req_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_request_writer_gone(w, now);
-  };
-  ReaderEvents sensor_ev;
-  sensor_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_sensor_writer_gone(w, now);
-  };
-  ReaderEvents filtered_ev;
-  filtered_ev.on_writer_gone = [&node](const WriterId& w, std::int64_t now) {
-    node.on_filtered_writer_gone(w, now);
-  };
-  auto sensors = dds.subscribe_from<msg::SensorSample>(
-      topics::kSensorSample, TopicKind::kLoop,
-      [&node](const msg::SensorSample& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_sensor(m, from, now);
-      },
-      sensor_ev);
-  auto filtered = dds.subscribe_from<msg::FilteredState>(
-      topics::kFilteredState, TopicKind::kLoop,
-      [&node](const msg::FilteredState& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_filtered(m, from, now);
-      },
-      filtered_ev);
-  auto requests = dds.subscribe_from<msg::ValveRequest>(
-      topics::kValveRequest, TopicKind::kLoopRequest,
-      [&node](const msg::ValveRequest& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_request(m, from, now);
-      },
-      req_ev);
-  auto mode_commands = dds.subscribe_from<msg::ModeCommand>(
-      topics::kModeCommand, TopicKind::kCommand,
-      [&node](const msg::ModeCommand& m, const SampleOrigin& from, std::int64_t now) {
-        node.on_command(m, from, now);
-      });
+  auto sensors = subscribe_node_input<msg::SensorSample>(
+      dds, topics::kSensorSample, TopicKind::kLoop, node,
+      {&SupervisorNode::on_sensor, nullptr, nullptr, &SupervisorNode::on_sensor_writer_gone});
+  auto filtered = subscribe_node_input<msg::FilteredState>(
+      dds, topics::kFilteredState, TopicKind::kLoop, node,
+      {&SupervisorNode::on_filtered, nullptr, nullptr, &SupervisorNode::on_filtered_writer_gone});
+  auto requests = subscribe_node_input<msg::ValveRequest>(
+      dds, topics::kValveRequest, TopicKind::kLoopRequest, node,
+      {&SupervisorNode::on_request, &SupervisorNode::on_request_liveliness,
+       &SupervisorNode::on_request_deadline, &SupervisorNode::on_request_writer_gone});
+  auto mode_commands = subscribe_node_input<msg::ModeCommand>(
+      dds, topics::kModeCommand, TopicKind::kCommand, node, {&SupervisorNode::on_command});
   CutOffWatch cut_off(c.rig.timing(), kName);
   cut_off.input(*sensors);
   cut_off.input(*requests);
