@@ -180,6 +180,8 @@ int run(const std::string& cmd, const Options& o) {
   }
   if (!o.qos.empty()) rig.set_qos_profile_file(o.qos);
   rig.set_transport(rig.ehsctl_transport());  // ehs_rig.proto, ehsctl_transport
+  // Longer than a command lives (ehs_rig.proto, ehsctl_participant_lease_s).
+  rig.mutable_timing()->set_participant_lease_s(rig.timing().ehsctl_participant_lease_s());
   if (!o.keystore.empty()) {
     rig.mutable_security()->set_enabled(true);
     rig.mutable_security()->set_keystore(o.keystore);

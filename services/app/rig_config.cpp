@@ -163,20 +163,20 @@ struct Checker {
                                     " must not be below late_threshold_s = " +
                                     fmt(t.late_threshold_s()));
     }
-    if (t.liveliness_announcement_s() >= t.liveliness_lease_s()) {
-      throw config::ConfigError(origin, line({"timing"}, "liveliness_announcement_s"),
-                                "timing.liveliness_announcement_s",
-                                "value " + fmt(t.liveliness_announcement_s()) +
-                                    " must be below liveliness_lease_s = " +
-                                    fmt(t.liveliness_lease_s()));
-    }
-    if (t.participant_announcement_s() >= t.participant_lease_s()) {
-      throw config::ConfigError(origin, line({"timing"}, "participant_announcement_s"),
-                                "timing.participant_announcement_s",
-                                "value " + fmt(t.participant_announcement_s()) +
-                                    " must be below participant_lease_s = " +
-                                    fmt(t.participant_lease_s()));
-    }
+    // An announcement period at or above its lease would let a live writer or
+    // participant be taken for dead.
+    auto announce_below = [&](const char* announcement, double a, const char* lease, double l) {
+      if (a < l) return;
+      throw config::ConfigError(origin, line({"timing"}, announcement),
+                                std::string("timing.") + announcement,
+                                "value " + fmt(a) + " must be below " + lease + " = " + fmt(l));
+    };
+    announce_below("liveliness_announcement_s", t.liveliness_announcement_s(),
+                   "liveliness_lease_s", t.liveliness_lease_s());
+    announce_below("participant_announcement_s", t.participant_announcement_s(),
+                   "participant_lease_s", t.participant_lease_s());
+    announce_below("participant_announcement_s", t.participant_announcement_s(),
+                   "ehsctl_participant_lease_s", t.ehsctl_participant_lease_s());
     if (rig.discovery().mode() == config::RigDiscovery::SERVER) {
       in_addr parsed{};
       if (inet_pton(AF_INET, rig.discovery().server_address().c_str(), &parsed) != 1) {

@@ -42,6 +42,7 @@ TEST(RigConfig, DefaultsRunAndShippedFilesLoad) {
   EXPECT_EQ(empty.transport(), config::RigConfig::SHARED_MEMORY);
   EXPECT_EQ(empty.discovery().mode(), config::RigDiscovery::MULTICAST);
   EXPECT_EQ(empty.timing().participant_lease_s(), 1.0);
+  EXPECT_EQ(empty.timing().ehsctl_participant_lease_s(), 30.0);
   for (const char* f : {"rig/lockstep.pbtxt", "rig/realtime.pbtxt", "rig/realtime_udp.pbtxt",
                         "rig/lockstep_discovery_server.pbtxt"}) {
     EXPECT_NO_THROW(load_rig_config(f)) << f;
@@ -73,7 +74,9 @@ TEST(RigConfig, CrossFieldRules) {
   expect_error("timing { liveliness_lease_s: 0.05 liveliness_announcement_s: 0.05 }\n",
                {"timing.liveliness_announcement_s"});
   expect_error("timing { participant_lease_s: 1 participant_announcement_s: 2 }\n",
-               {"timing.participant_announcement_s"});
+               {"timing.participant_announcement_s", "must be below participant_lease_s = 1"});
+  expect_error("timing { ehsctl_participant_lease_s: 0.2 }\n",
+               {"timing.participant_announcement_s", "must be below ehsctl_participant_lease_s = 0.2"});
   expect_error("discovery {\n  mode: SERVER\n  server_address: \"localhost:11811\"\n}\n",
                {":3", "discovery.server_address", "localhost:11811", "IPv4"});
 }
