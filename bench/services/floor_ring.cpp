@@ -23,6 +23,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "services/app/exit_codes.h"
 #include "services/app/log_line.h"
@@ -53,6 +54,20 @@ bool out_of_time(const ServiceOptions& o, std::chrono::steady_clock::time_point 
   return stop_requested() || (o.duration_s > 0 && elapsed_s(start) >= o.duration_s);
 }
 
+// Under DDS-Security, while waiting for its first input: a rig process
+// whose handshake with this one never finished (Fast DDS 2.9.1,
+// docs/security.md "Known limits"), as the services' loop sees it
+// (app/service_loop.cpp): said once, and the floor exits with
+// kExitHandshakeStalled so that rig_bench starts it again.
+bool handshake_stalled(const DdsParticipant& dds) {
+  const std::vector<std::string> stalled = dds.stalled_handshakes(wall_clock_ns());
+  if (stalled.empty()) return false;
+  std::string names;
+  for (const std::string& n : stalled) names += (names.empty() ? "" : ", ") + n;
+  log_line(dds.name().c_str(), "the DDS-Security handshake with " + names + " never finished");
+  return true;
+}
+
 // A relay: every sample of In is answered with an Out carrying its stamp.
 // Runs until its input writer is gone after having been matched (the plant
 // finished), a stop signal or the wall-clock limit.
@@ -81,10 +96,13 @@ int run_relay(const ServiceOptions& o, DdsParticipant& dds, const char* in_topic
   const auto start = std::chrono::steady_clock::now();
   while (!out_of_time(o, start)) {
     dds.assert_liveliness();
+    bool waiting = false;
     {
       std::lock_guard<std::mutex> lock(mu);
       if (matched_once && writers == 0) break;
+      waiting = !matched_once;
     }
+    if (waiting && handshake_stalled(dds)) return kExitHandshakeStalled;
     std::this_thread::sleep_for(kHousekeeping);
   }
   return kExitOk;
@@ -183,6 +201,7 @@ int run_plant(const ServiceOptions& o, const LoopSettings& s, DdsParticipant& dd
   // Start-up handshake on sample 0 (the whole ring is up), as ehs-plant.
   while (!plant.primed()) {
     if (out_of_time(o, start)) return kExitOk;
+    if (handshake_stalled(dds)) return kExitHandshakeStalled;
     if (elapsed_s(start) > static_cast<double>(s.startup_ns) * 1e-9) {
       log_line(topics::kServicePlant, "no ehs/valve_command for sample 0");
       return kExitStartupTimeout;

@@ -41,6 +41,7 @@
 
 #include "bench/services/proc_stats.h"
 #include "config/config_loader.h"
+#include "services/app/exit_codes.h"
 #include "services/app/rig_config.h"
 #include "services/launcher/child_process.h"
 #include "services/launcher/secure_rig.h"
@@ -189,7 +190,9 @@ RunFigures run_rig(const Bench& b, const std::string& dir) {
   return f;
 }
 
-RunFigures run_floor(const Bench& b, const std::string& dir) {
+// One start of the floor; *stalled: a ring process exited because its
+// DDS-Security handshake never finished (the rest are stopped then).
+RunFigures run_floor_once(const Bench& b, const std::string& dir, bool* stalled) {
   RunFigures f;
   std::filesystem::create_directories(dir);
   const double steal0 = ehs::bench::steal_seconds();
@@ -204,9 +207,16 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
                                  std::to_string(b.domain), "--duration", std::to_string(limit_s)},
         dir + "/" + kServices[i] + ".log"));
   }
+  auto handshake_stalled = [&ring] {
+    return std::any_of(ring.begin(), ring.end(), [](const auto& p) {
+      return !p->running() && WIFEXITED(p->status()) &&
+             WEXITSTATUS(p->status()) == ehs::services::kExitHandshakeStalled;
+    });
+  };
   f.services = watch(
-      [&ring] {
-        return std::any_of(ring.begin(), ring.end(), [](const auto& p) { return p->running(); });
+      [&ring, &handshake_stalled] {
+        return !handshake_stalled() &&
+               std::any_of(ring.begin(), ring.end(), [](const auto& p) { return p->running(); });
       },
       [&ring] {
         std::map<std::string, pid_t> pids;
@@ -214,6 +224,8 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
         return pids;
       });
   f.steal_pct = steal_percent(ehs::bench::steal_seconds() - steal0, start);
+  *stalled = handshake_stalled();
+  for (const auto& p : ring) p->stop(std::chrono::milliseconds(1000));
   for (const auto& p : ring) {
     if (!p->exited_ok()) {
       f.failure += "floor " + p->name() + " " + p->describe() + ":\n" +
@@ -224,6 +236,22 @@ RunFigures run_floor(const Bench& b, const std::string& dir) {
   f.ok = f.failure.empty() && f.stepped > 0;
   if (f.failure.empty() && !f.ok) f.failure = "no 'stepped' line in " + dir + "/ehs-plant.log";
   return f;
+}
+
+// The floor, started again after a stalled DDS-Security handshake as
+// ehs-rig starts the rig again: up to the rig file's security.start_attempts.
+RunFigures run_floor(const Bench& b, const std::string& dir) {
+  const std::uint32_t attempts =
+      ehs::services::load_rig_config(b.floor_rig_file).security().start_attempts();
+  for (std::uint32_t attempt = 1;; ++attempt) {
+    bool stalled = false;
+    const std::string run_dir = attempt == 1 ? dir : dir + "-attempt" + std::to_string(attempt);
+    RunFigures f = run_floor_once(b, run_dir, &stalled);
+    if (!stalled || attempt >= attempts) return f;
+    std::printf("  the floor's DDS-Security handshake stalled (Fast DDS 2.9.1, docs/security.md "
+                "\"Known limits\"); starting it again (attempt %u of %u)\n",
+                attempt + 1, attempts);
+  }
 }
 
 // The floor under the rig's DDS-Security: a throw-away keystore in
