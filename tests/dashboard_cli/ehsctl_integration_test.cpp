@@ -227,6 +227,15 @@ TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {
   EXPECT_TRUE(has(o, "configuration error")) << o.text;
 }
 
+// The SIGSTOP tests run the loop over UDP: a process stopped while it holds
+// the lock of its Fast DDS 2.9.1 shared-memory port (or data-sharing
+// notification) blocks every writer to it and, after the lock timeout,
+// kills that writer ("Interprocess mutex timeout ... owner died"; seen in
+// CI as a dead ehs-supervisor, and as a filter blocked 0.5 s and blamed
+// "filter lost"). That limit is docs/distributed-rig.md's "Known limits";
+// these tests judge the supervisor, not the transport.
+constexpr const char* kStoppedLoopTransport = "transport: UDP\n";
+
 // SIGSTOP: the controller is alive as a process but its loop no longer
 // asserts liveliness. Lockstep: the pending sample is answered safe; the
 // fault latches and stays latched after SIGCONT.
@@ -234,7 +243,8 @@ TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatch
   const ts::ScopedDir tmp;
   // 20 s of plant time: lockstep runs at ~5000 samples/s, so the stop lands
   // mid-run even when `ehsctl status` takes a few hundred milliseconds.
-  Services rig(tmp.path, "201", "clock: LOCKSTEP\n", 20.0, "narc");
+  Services rig(tmp.path, "201", std::string("clock: LOCKSTEP\n") + kStoppedLoopTransport, 20.0,
+               "narc");
   Ctl ctl{tmp.path, "201", rig.rig};
   ASSERT_EQ(ctl({"status"}).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -269,7 +279,8 @@ TEST(SupervisorFaults, StoppedControllerInLockstepGoesSafeWithin5SamplesAndLatch
 // A controller-lost fault latches until reset; reset, arm and start resume.
 TEST(SupervisorFaults, ControllerLostFaultLatchesUntilResetAndReArmResumes) {
   const ts::ScopedDir tmp;
-  Services rig(tmp.path, "207", "supervisor_auto_run: false\n", 600.0, "narc");
+  Services rig(tmp.path, "207", std::string("supervisor_auto_run: false\n") + kStoppedLoopTransport,
+               600.0, "narc");
   Ctl ctl{tmp.path, "207", rig.rig};
   ASSERT_EQ(ctl({"status"}).exit_code, 0);
   ASSERT_EQ(ctl({"arm"}).exit_code, 0);
