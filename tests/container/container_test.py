@@ -685,8 +685,10 @@ def realtime_rig(t, args, name, domain, duration_s=None):
     rig.wait_healthy(COMPOSE_SERVICES, HEALTHY_TIMEOUT_S)
     # A safe state already here would make the fault checks below meaningless.
     if safe_state_line(rig) is not None:
+        tails = "".join("\n--- %s (last 15 lines)\n%s" % (s, "\n".join(
+            rig.logs(s).splitlines()[-15:])) for s in COMPOSE_SERVICES)
         raise h.Failure("supervisor in its safe state before any fault (host too busy for "
-                        "the rig file's timing?): %s" % safe_state_line(rig))
+                        "the rig file's timing?): %s%s" % (safe_state_line(rig), tails))
     return rig
 
 
