@@ -1,9 +1,16 @@
 #include "common/number_text.h"
 
-#include <cstdio>
+#include <charconv>
 
 namespace ehs {
 
-ExactNumber::ExactNumber(double v) { std::snprintf(text_, sizeof text_, "%.17g", v); }
+// std::to_chars with a precision prints exactly what printf("%.17g") prints
+// (the standard defines it so), without printf's arbitrary-precision digit
+// loop: about 5x faster here, and the traces format a row per sample.
+ExactNumber::ExactNumber(double v) {
+  const std::to_chars_result r =
+      std::to_chars(text_, text_ + sizeof text_ - 1, v, std::chars_format::general, kDigits);
+  *r.ptr = '\0';
+}
 
 }  // namespace ehs

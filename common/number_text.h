@@ -9,6 +9,9 @@ namespace ehs {
 // The text in a fixed buffer, for per-sample rows that must not allocate.
 class ExactNumber {
  public:
+  // Significant digits that make every double read back to its own bits.
+  static constexpr int kDigits = 17;
+
   explicit ExactNumber(double v);
   const char* c_str() const { return text_; }
 

@@ -11,7 +11,7 @@ function(ehs_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
-foreach(dir config plant_sim controller supervisor run recording sim security services dashboard_cli bench container)
+foreach(dir common config plant_sim controller supervisor run recording sim security services dashboard_cli bench container)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()
