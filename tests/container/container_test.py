@@ -683,6 +683,16 @@ def realtime_rig(t, args, name, domain, duration_s=None):
     # Healthy = inputs delivering: the sample-0 handshake is over and every hop
     # sees samples (gap of phase 1: real time over UDP never started).
     rig.wait_healthy(COMPOSE_SERVICES, HEALTHY_TIMEOUT_S)
+    # A supervisor whose DDS-Security handshake with the controller stalled at
+    # start-up (Fast DDS 2.9.1, docs/security.md "Known limits") exits with
+    # code 7 and its restart joins the running loop in STANDBY, as designed;
+    # the operator then arms and starts it (seen in CI: the disconnect test
+    # waited for a fault of a loop that never ran).
+    if "joined a running loop" in rig.logs("supervisor"):
+        h.log("[%s] %s: the supervisor joined the running loop after a restart; arm and start"
+              % (rig.project, rig.stamp()))
+        rig.ehsctl("arm")
+        rig.start()
     # A safe state already here would make the fault checks below meaningless.
     if safe_state_line(rig) is not None:
         tails = "".join("\n--- %s (last 15 lines)\n%s" % (s, "\n".join(
