@@ -29,6 +29,7 @@
 #include "services/app/log_line.h"
 #include "services/app/realtime_priority.h"
 #include "services/app/rig_config.h"
+#include "services/app/service_loop.h"
 #include "services/app/service_main.h"
 #include "services/app/stop_signal.h"
 #include "services/nodes/loop_settings.h"
@@ -55,16 +56,14 @@ bool out_of_time(const ServiceOptions& o, std::chrono::steady_clock::time_point 
 }
 
 // Under DDS-Security, while waiting for its first input: a rig process
-// whose handshake with this one never finished (Fast DDS 2.9.1,
-// docs/security.md "Known limits"), as the services' loop sees it
-// (app/service_loop.cpp): said once, and the floor exits with
+// whose handshake with this one never finished, judged and said as the
+// services' loop does (app/service_loop.h); the floor then exits with
 // kExitHandshakeStalled so that rig_bench starts it again.
-bool handshake_stalled(const DdsParticipant& dds) {
+bool handshake_stalled(const DdsParticipant& dds, double timeout_s) {
   const std::vector<std::string> stalled = dds.stalled_handshakes(wall_clock_ns());
   if (stalled.empty()) return false;
-  std::string names;
-  for (const std::string& n : stalled) names += (names.empty() ? "" : ", ") + n;
-  log_line(dds.name().c_str(), "the DDS-Security handshake with " + names + " never finished");
+  log_line(dds.name().c_str(),
+           handshake_stalled_text(stalled, timeout_s));
   return true;
 }
 
@@ -72,7 +71,8 @@ bool handshake_stalled(const DdsParticipant& dds) {
 // Runs until its input writer is gone after having been matched (the plant
 // finished), a stop signal or the wall-clock limit.
 template <class In, class Out>
-int run_relay(const ServiceOptions& o, DdsParticipant& dds, const char* in_topic, TopicKind in_kind,
+int run_relay(const ServiceOptions& o, double handshake_timeout_s, DdsParticipant& dds,
+              const char* in_topic, TopicKind in_kind,
               const char* out_topic, TopicKind out_kind) {
   auto out = dds.publisher<Out>(out_topic, out_kind);
   std::mutex mu;
@@ -102,7 +102,7 @@ int run_relay(const ServiceOptions& o, DdsParticipant& dds, const char* in_topic
       if (matched_once && writers == 0) break;
       waiting = !matched_once;
     }
-    if (waiting && handshake_stalled(dds)) return kExitHandshakeStalled;
+    if (waiting && handshake_stalled(dds, handshake_timeout_s)) return kExitHandshakeStalled;
     std::this_thread::sleep_for(kHousekeeping);
   }
   return kExitOk;
@@ -110,12 +110,12 @@ int run_relay(const ServiceOptions& o, DdsParticipant& dds, const char* in_topic
 
 // The supervisor's place: forwards requests as commands; subscribes to the
 // sensor samples too, as ehs-supervisor does, and ignores them.
-int run_supervisor(const ServiceOptions& o, DdsParticipant& dds) {
+int run_supervisor(const ServiceOptions& o, double handshake_timeout_s, DdsParticipant& dds) {
   auto sensors = dds.subscribe<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop,
                                                   [](const msg::SensorSample&, std::int64_t) {});
   return run_relay<msg::ValveRequest, msg::ValveCommand>(
-      o, dds, topics::kValveRequest, TopicKind::kLoopRequest, topics::kValveCommand,
-      TopicKind::kLoop);
+      o, handshake_timeout_s, dds, topics::kValveRequest, TopicKind::kLoopRequest,
+      topics::kValveCommand, TopicKind::kLoop);
 }
 
 // The plant's place: publishes the samples and judges the commands.
@@ -191,7 +191,8 @@ class FloorPlant {
   std::int64_t last_publish_ns_ = 0;
 };
 
-int run_plant(const ServiceOptions& o, const LoopSettings& s, DdsParticipant& dds) {
+int run_plant(const ServiceOptions& o, double handshake_timeout_s, const LoopSettings& s,
+              DdsParticipant& dds) {
   auto out = dds.publisher<msg::SensorSample>(topics::kSensorSample, TopicKind::kLoop);
   FloorPlant plant(s, *out);
   auto commands = dds.subscribe<msg::ValveCommand>(
@@ -201,7 +202,7 @@ int run_plant(const ServiceOptions& o, const LoopSettings& s, DdsParticipant& dd
   // Start-up handshake on sample 0 (the whole ring is up), as ehs-plant.
   while (!plant.primed()) {
     if (out_of_time(o, start)) return kExitOk;
-    if (handshake_stalled(dds)) return kExitHandshakeStalled;
+    if (handshake_stalled(dds, handshake_timeout_s)) return kExitHandshakeStalled;
     if (elapsed_s(start) > static_cast<double>(s.startup_ns) * 1e-9) {
       log_line(topics::kServicePlant, "no ehs/valve_command for sample 0");
       return kExitStartupTimeout;
@@ -262,17 +263,19 @@ int run_role(const std::string& role, const ServiceOptions& o, const ServiceConf
   }
   DdsParticipant dds(c.rig, c.qos_file, service_of(role));
   raise_loop_thread_priority(c.rig, service_of(role));  // before the readers, as the services
-  if (role == "plant") return run_plant(o, c.settings, dds);
+  const double handshake_timeout_s = c.rig.security().handshake_timeout_s();
+  if (role == "plant") return run_plant(o, handshake_timeout_s, c.settings, dds);
   if (role == "filter") {
     return run_relay<msg::SensorSample, msg::FilteredState>(
-        o, dds, topics::kSensorSample, TopicKind::kLoop, topics::kFilteredState, TopicKind::kLoop);
+        o, handshake_timeout_s, dds, topics::kSensorSample, TopicKind::kLoop,
+        topics::kFilteredState, TopicKind::kLoop);
   }
   if (role == "controller") {
     return run_relay<msg::FilteredState, msg::ValveRequest>(
-        o, dds, topics::kFilteredState, TopicKind::kLoop, topics::kValveRequest,
-        TopicKind::kLoopRequest);
+        o, handshake_timeout_s, dds, topics::kFilteredState, TopicKind::kLoop,
+        topics::kValveRequest, TopicKind::kLoopRequest);
   }
-  return run_supervisor(o, dds);
+  return run_supervisor(o, handshake_timeout_s, dds);
 }
 
 }  // namespace

@@ -28,6 +28,13 @@ bool run_until_stopped(std::chrono::nanoseconds period, double duration_s,
   return true;
 }
 
+std::string handshake_stalled_text(const std::vector<std::string>& stalled, double timeout_s) {
+  std::string who;
+  for (const std::string& n : stalled) who += (who.empty() ? "" : ", ") + n;
+  return "DDS-Security handshake with " + who + " not finished " + seconds_text(timeout_s) +
+         " after discovery (Fast DDS 2.9.1, docs/security.md \"Known limits\")";
+}
+
 LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const ServiceConfig& c,
                          CutOffWatch& cut_off, std::chrono::nanoseconds period,
                          const ServiceLoopHooks& hooks) {
@@ -72,12 +79,8 @@ LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const Ser
     return true;
   });
   if (end == LoopEnd::kHandshakeStalled) {
-    std::string who;
-    for (const std::string& n : stalled) who += (who.empty() ? "" : ", ") + n;
     log_line(dds.name().c_str(),
-             "DDS-Security handshake with " + who + " not finished " +
-                 seconds_text(c.rig.security().handshake_timeout_s()) +
-                 " after discovery (Fast DDS 2.9.1, docs/security.md \"Known limits\")");
+             handshake_stalled_text(stalled, c.rig.security().handshake_timeout_s()));
   } else if (!inputs_ready()) {
     // Which endpoint never paired (or paired and stayed silent), while every
     // endpoint still exists: at the start-up timeout, or stopped by ehs-rig

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "services/app/cut_off.h"
 #include "services/app/service_config.h"
@@ -50,6 +51,10 @@ struct ServiceLoopHooks {
 
 // Runs until a stop signal, --duration, the program's end, the start-up
 // timeout or a cut-off.
+// What a service logs when a DDS-Security handshake with the rig processes
+// `stalled` never finished within `timeout_s` (Fast DDS 2.9.1).
+std::string handshake_stalled_text(const std::vector<std::string>& stalled, double timeout_s);
+
 LoopEnd run_service_loop(DdsParticipant& dds, const ServiceOptions& o, const ServiceConfig& c,
                          CutOffWatch& cut_off, std::chrono::nanoseconds period,
                          const ServiceLoopHooks& hooks);
