@@ -6,7 +6,8 @@ namespace ehs {
 
 // std::to_chars with a precision prints exactly what printf("%.17g") prints
 // (the standard defines it so), without printf's arbitrary-precision digit
-// loop: about 5x faster here, and the traces format a row per sample.
+// loop: a quarter of the time (bench/core/number_text_bench.cpp), and the
+// traces format a row per sample.
 ExactNumber::ExactNumber(double v) {
   const std::to_chars_result r =
       std::to_chars(text_, text_ + sizeof text_ - 1, v, std::chars_format::general, kDigits);

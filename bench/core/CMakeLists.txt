@@ -9,3 +9,8 @@ target_link_libraries(bench_plant PRIVATE ehs_plant_sim ehs_common benchmark::be
 add_executable(bench_core core_bench.cpp)
 target_include_directories(bench_core PRIVATE ${CMAKE_SOURCE_DIR})
 target_link_libraries(bench_core PRIVATE ehs_sim_core ehs_config benchmark::benchmark ehs_warnings)
+
+# The exact number text of the trace rows against snprintf("%.17g").
+add_executable(bench_number_text number_text_bench.cpp)
+target_include_directories(bench_number_text PRIVATE ${CMAKE_SOURCE_DIR})
+target_link_libraries(bench_number_text PRIVATE ehs_common benchmark::benchmark ehs_warnings)
