@@ -382,6 +382,7 @@ void RigSupervisor::restart_plant() {
   last_sent_.reset();
   watchdog_.restart_plant();
   sup_.restart_plant();
+  next_scheduled_ = 0;
   last_t_ = 0.0;
   consecutive_misses_ = 0;
 }

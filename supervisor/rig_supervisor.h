@@ -222,7 +222,9 @@ class RigSupervisor {
   // A new run while RUNNING or HOLD (the watchdog
   // had not judged the old plant lost) latches FAULT on the new run's first
   // step as a lost plant: a plant that starts over mid-run is never driven
-  // by requests computed for the old one.
+  // by requests computed for the old one. The scenario's scheduled switches
+  // start over: the new run makes them at its own samples, as the
+  // controller does (ControllerNode, on a new run), so both name one law.
   void restart_plant();
 
   RigPhase phase() const { return phase_; }

@@ -27,6 +27,13 @@ void report(const char* service, int fifo_errno) {
   if (!line.empty()) log_line(service, line);
 }
 
+// Without data-sharing the loop samples arrive on the participant's receive
+// threads (the shared-memory or UDP transport's listeners), which exist as
+// soon as the participant does: they must be raised from the start.
+bool receive_threads_carry_the_loop(const config::RigConfig& rig) {
+  return rig.transport() != config::RigConfig::DATA_SHARING;
+}
+
 }  // namespace
 
 std::string realtime_fallback_line(int mlock_errno, int fifo_errno) {
@@ -52,11 +59,11 @@ void apply_realtime_priority(const config::RigConfig& rig, const char* service) 
   constexpr int kLockFlags = MCL_CURRENT | MCL_FUTURE;
 #endif
   g_mlock_errno = mlockall(kLockFlags) != 0 ? errno : 0;
-  if (rig.transport() == config::RigConfig::UDP) report(service, enter_sched_fifo(rig));
+  if (receive_threads_carry_the_loop(rig)) report(service, enter_sched_fifo(rig));
 }
 
 void raise_loop_thread_priority(const config::RigConfig& rig, const char* service) {
-  if (rig.realtime_priority() == 0 || rig.transport() == config::RigConfig::UDP) return;
+  if (rig.realtime_priority() == 0 || receive_threads_carry_the_loop(rig)) return;
   report(service, enter_sched_fifo(rig));
 }
 

@@ -12,15 +12,16 @@
 
 namespace ehs::services {
 
-// Step 1, at start-up: locks memory; over UDP also SCHED_FIFO at once, since
-// the participant's receive threads carry the loop samples there.
+// Step 1, at start-up: locks memory; without data-sharing (SHARED_MEMORY,
+// UDP) also SCHED_FIFO at once, since the participant's receive threads
+// carry the loop samples there.
 void apply_realtime_priority(const config::RigConfig& rig, const char* service);
-// Step 2, right after the DDS participant exists and before any reader: on
-// shared memory, SCHED_FIFO for the calling (loop) thread, so the readers'
-// data-sharing listeners, which carry the loop samples, inherit it, while the
-// participant's own threads stay at normal priority: its event thread
-// re-arms the deadline timers on every sample and would otherwise compete
-// with the loop for the CPU (measured in docs/benchmarks.md).
+// Step 2, right after the DDS participant exists and before any reader: with
+// transport DATA_SHARING, SCHED_FIFO for the calling (loop) thread, so the
+// readers' data-sharing listeners, which carry the loop samples, inherit it,
+// while the participant's own threads stay at normal priority: its event
+// thread re-arms the deadline timers on every sample and would otherwise
+// compete with the loop for the CPU (measured in docs/benchmarks.md).
 void raise_loop_thread_priority(const config::RigConfig& rig, const char* service);
 
 // The one line a service logs when real-time scheduling is refused in part or

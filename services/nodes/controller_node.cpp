@@ -34,9 +34,12 @@ void ControllerNode::on_filtered(const msg::FilteredState& m, const SampleOrigin
   if (!monitor_.admit(from)) return;  // a foreign writer: counted, never controlled on
   if (!admit_relay_input(m, now_ns, monitor_, last_, out_)) return;
   if (monitor_.take_new_run()) {
-    // A restarted plant (SampleStamp.run_id): a new run, as at t = 0.
+    // A restarted plant (SampleStamp.run_id): a new run, as at t = 0, whose
+    // scheduled switches come again at its own samples (the supervisor's
+    // RigSupervisor::restart_plant starts its schedule over too).
     law_.start_run();
     last_u_ma_ = 0.0;
+    next_scheduled_ = 0;
   }
   const control::FilteredState f = from_msg(m);
   // t_k travels in the stamp unchanged, so this is reference.at(k T) of ehs-sim.

@@ -153,7 +153,8 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
       q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
     }
   }
-  // Data-sharing only on the loop topics. A state-topic reader (ehs-rig,
+  // Data-sharing only on the loop topics, and only with transport
+  // DATA_SHARING (ehs_rig.proto says why not by default). A state-topic reader (ehs-rig,
   // the recorder) read a stopping service's final report from the writer's
   // shared segment, and when the process left first the sample was gone: 1
   // run in 8 lost the plant's final timing report though the writer had its
@@ -193,7 +194,7 @@ bool DdsParticipant::shared_memory_preferred() const {
 bool DdsParticipant::data_sharing_allowed(TopicKind kind) const {
   const bool payload_protected = rig_.security().enabled() &&
                                  rig_.security().protection() != config::RigSecurity::NONE;
-  return rig_.transport() != config::RigConfig::UDP && is_loop(kind) && !payload_protected;
+  return rig_.transport() == config::RigConfig::DATA_SHARING && is_loop(kind) && !payload_protected;
 }
 
 }  // namespace ehs::services

@@ -228,12 +228,11 @@ TEST(Ehsctl, ExitCodesForUsageAndNoSupervisor) {
 }
 
 // The SIGSTOP tests run the loop over UDP: a process stopped while it holds
-// the lock of its Fast DDS 2.9.1 shared-memory port (or data-sharing
-// notification) blocks every writer to it and, after the lock timeout,
-// kills that writer ("Interprocess mutex timeout ... owner died"; seen in
-// CI as a dead ehs-supervisor, and as a filter blocked 0.5 s and blamed
-// "filter lost"). That limit is docs/distributed-rig.md's "Known limits";
-// these tests judge the supervisor, not the transport.
+// a lock of its Fast DDS 2.9.1 shared-memory port blocks every writer to it
+// for up to the lock's 1 s timeout (seen in CI as a filter blocked 0.5 s and
+// blamed "filter lost"; with data-sharing the timeout killed a peer, which
+// StoppedPeer.* tests). These tests judge which cause the supervisor names,
+// not the transport (docs/distributed-rig.md, "Known limits").
 constexpr const char* kStoppedLoopTransport = "transport: UDP\n";
 
 // SIGSTOP: the controller is alive as a process but its loop no longer

@@ -237,8 +237,8 @@ TEST_F(SecureRig, InsecureRigIsMatchedByTheIntruder) {
 
 // Test 6 at the other protection levels and conditions, with ehs-rig's
 // throw-away keystore (--secure).
-// (Protection none keeps data-sharing on the loop topics: this shows the
-// zero-copy path delivers the same samples.)
+// (Under protection none a rig with transport DATA_SHARING keeps
+// data-sharing; the shipped SHARED_MEMORY one uses the transport.)
 TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
   const struct {
     const char* condition;

@@ -178,6 +178,20 @@ if(TARGET ehsctl)
   add_dependencies(services_loop_watchdog_test ehs-rig ehs-sim ehsctl)
 endif()
 
+# Issue 11: a repeatedly stopped controller takes no peer down on the default
+# shared-memory rig (domain 215; ~25 s).
+if(TARGET ehsctl)
+  add_executable(services_stopped_peer_test stopped_peer_integration_test.cpp)
+  target_include_directories(services_stopped_peer_test PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(services_stopped_peer_test PRIVATE ehs_rig_launcher GTest::gtest_main
+    ehs_warnings)
+  gtest_discover_tests(services_stopped_peer_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS integration)
+  target_compile_definitions(services_stopped_peer_test PRIVATE ${EHS_RIG_TEST_DEFS}
+    EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
+  add_dependencies(services_stopped_peer_test ehs-rig ehs-sim ehsctl)
+endif()
+
 # Issue 11, finding 3: a restarted plant rejoins without restarting the rig
 # (domain 218; its tests share it, so serial).
 if(TARGET ehsctl)

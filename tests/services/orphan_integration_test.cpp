@@ -145,18 +145,20 @@ long started_pid(const std::string& log, const std::string& service) {
   return at == std::string::npos ? -1 : std::stol(log.substr(at + key.size()));
 }
 
-// Starts `ehs-rig run` for duration_s on `domain`; returns once all four
-// services are active.
+// Starts `ehs-rig run` for duration_s on `domain` (the default rig file, or
+// `rig_text`); returns once all four services are active.
 std::unique_ptr<ChildProcess> start_rig(const std::string& dir, int domain, double duration_s,
-                                        const std::string& log) {
+                                        const std::string& log, const std::string& rig_text = "") {
   const std::string sub = dir + "/" + std::to_string(domain);
   std::filesystem::create_directories(sub);
-  auto rig = std::make_unique<ChildProcess>(
-      "ehs-rig",
-      std::vector<std::string>{ts::bin("ehs-rig"), "run",
-                               ts::scenario_file(sub, "condition1_nominal.pbtxt", duration_s),
-                               "--domain", std::to_string(domain)},
-      log);
+  std::vector<std::string> argv = {ts::bin("ehs-rig"), "run",
+                                   ts::scenario_file(sub, "condition1_nominal.pbtxt", duration_s),
+                                   "--domain", std::to_string(domain)};
+  if (!rig_text.empty()) {
+    ts::write_text(sub + "/rig.pbtxt", rig_text);
+    argv.insert(argv.end(), {"--rig", sub + "/rig.pbtxt"});
+  }
+  auto rig = std::make_unique<ChildProcess>("ehs-rig", argv, log);
   const auto up_by = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (ts::read_text(log).find("all four services active") == std::string::npos) {
     if (!rig->running() || std::chrono::steady_clock::now() > up_by) {
@@ -180,8 +182,11 @@ TEST(StaleSharedMemory, ARigStartsCleanlyAfterAnotherWasKilledWithSigkill) {
   auto live = start_rig(tmp.path, 229, kLongRunS, live_log);
   const std::set<std::string> live_files = fastdds_files();
 
+  // The killed rig uses data-sharing too, whose pools fastdds shm clean
+  // does not know; the default rig leaves the transport's files only.
   const std::string killed_log = tmp.path + "/killed.log";
-  auto killed = start_rig(tmp.path, 227, kLongRunS, killed_log);
+  auto killed = start_rig(tmp.path, 227, kLongRunS, killed_log,
+                          "clock: LOCKSTEP\ntransport: DATA_SHARING\nlocalhost_only: true\n");
   const std::string text = ts::read_text(killed_log);
   // The services first (no parent-death signal gives them a clean stop),
   // then the launcher.
@@ -198,8 +203,13 @@ TEST(StaleSharedMemory, ARigStartsCleanlyAfterAnotherWasKilledWithSigkill) {
     if (!before.count(f) && !live_files.count(f)) stale.insert(f);
   }
   bool any_datasharing = false;
-  for (const std::string& f : stale) any_datasharing |= f.rfind("fast_datasharing_", 0) == 0;
+  bool any_transport = false;
+  for (const std::string& f : stale) {
+    any_datasharing |= f.rfind("fast_datasharing_", 0) == 0;
+    any_transport |= f.rfind("fastrtps_", 0) == 0;
+  }
   ASSERT_TRUE(any_datasharing) << "the killed rig left no data-sharing pool to clean";
+  ASSERT_TRUE(any_transport) << "the killed rig left no transport segment to clean";
 
   const std::string next_log = tmp.path + "/next.log";
   const ts::Output next = ts::run(

@@ -120,5 +120,39 @@ TEST(PlantRestartRelays, ControlWithTheOldRunIdTheNewRunIsStale) {
   EXPECT_TRUE(restarted.requests.got.empty());
 }
 
+// A scenario's scheduled switches belong to a run: a new run makes them
+// again at its own samples (ehs-sim makes them in every run), as the
+// supervisor does (RigSupervisorPlantRestart.TheScheduleStartsOverInANewRun),
+// so the law the controller runs and the one the supervisor names stay one.
+// Old run: narc, drc from sample 100, pid from 200; the new run starts with
+// the law in force (pid) and is drc again from 100, pid from 200. Without the
+// replay it stayed pid.
+TEST(PlantRestartRelays, ANewRunMakesTheScheduledSwitchesAgain) {
+  config::Scenario s = testing_support::stable_condition1(1.0);
+  config::LawSwitch* to_drc = s.add_law_switch();
+  to_drc->set_time_s(0.1);
+  to_drc->set_law("drc");
+  config::LawSwitch* to_pid = s.add_law_switch();
+  to_pid->set_time_s(0.2);
+  to_pid->set_law("pid");
+  const std::vector<run::LoopSample> run = closed_loop(s);
+  ASSERT_GE(run.size(), kOldSamples);
+  Relays restarted(s);
+  restarted.feed(run, kOldSamples, kOldRun);
+  ASSERT_EQ(restarted.requests.got.back().law(), static_cast<std::uint32_t>(control::LawId::kPid));
+  restarted.requests.got.clear();
+  restarted.feed(run, kNewSamples, kNewRun);
+  ASSERT_EQ(restarted.requests.got.size(), kNewSamples);
+  auto law_at = [&](std::size_t k) {
+    return static_cast<control::LawId>(restarted.requests.got[k].law());
+  };
+  EXPECT_EQ(law_at(0), control::LawId::kPid) << "the law in force stays";
+  EXPECT_EQ(law_at(99), control::LawId::kPid);
+  EXPECT_EQ(law_at(100), control::LawId::kDrc) << "the switch at 0.1 s, made again";
+  EXPECT_EQ(law_at(199), control::LawId::kDrc);
+  EXPECT_EQ(law_at(200), control::LawId::kPid);
+  EXPECT_EQ(law_at(kNewSamples - 1), control::LawId::kPid);
+}
+
 }  // namespace
 }  // namespace ehs::services

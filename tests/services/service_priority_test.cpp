@@ -1,7 +1,8 @@
 // The two-step real-time scheduling of the services (realtime_priority.h): the
 // loop thread and the threads it creates afterwards run SCHED_FIFO, threads
 // that existed before (the DDS participant's event and receive threads)
-// keep normal scheduling; over UDP the first step already raises it.
+// keep normal scheduling with data-sharing; without it (shared-memory
+// transport, UDP) the first step already raises it.
 
 #include <linux/capability.h>
 #include <sched.h>
@@ -51,12 +52,12 @@ config::RigConfig rig_with(config::RigConfig::Transport transport, unsigned prio
   return rig;
 }
 
-TEST(ServicePriority, SharedMemoryRaisesOnlyAfterTheParticipant) {
+TEST(ServicePriority, DataSharingRaisesOnlyAfterTheParticipant) {
   if (!can_use_sched_fifo()) GTEST_SKIP() << "SCHED_FIFO needs CAP_SYS_NICE";
   on_fresh_thread([] {
-    const config::RigConfig rig = rig_with(config::RigConfig::SHARED_MEMORY, 20);
+    const config::RigConfig rig = rig_with(config::RigConfig::DATA_SHARING, 20);
     apply_realtime_priority(rig, "test");
-    EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER) << "step 1 must not raise on shared memory";
+    EXPECT_EQ(sched_getscheduler(0), SCHED_OTHER) << "step 1 must not raise with data-sharing";
     std::atomic<bool> release{false};
     std::atomic<int> earlier_policy{-1};
     std::thread earlier([&] {  // stands for the participant's event thread
@@ -75,19 +76,22 @@ TEST(ServicePriority, SharedMemoryRaisesOnlyAfterTheParticipant) {
   });
 }
 
-TEST(ServicePriority, UdpRaisesAtStartUpBecauseReceiveThreadsCarryTheLoop) {
+TEST(ServicePriority, WithoutDataSharingRaisesAtStartUpBecauseReceiveThreadsCarryTheLoop) {
   if (!can_use_sched_fifo()) GTEST_SKIP() << "SCHED_FIFO needs CAP_SYS_NICE";
-  on_fresh_thread([] {
-    const config::RigConfig rig = rig_with(config::RigConfig::UDP, 20);
-    apply_realtime_priority(rig, "test");
-    EXPECT_EQ(sched_getscheduler(0), SCHED_FIFO);
-    EXPECT_EQ(policy_of_new_thread(), SCHED_FIFO);
-  });
+  for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP}) {
+    on_fresh_thread([transport] {
+      const config::RigConfig rig = rig_with(transport, 20);
+      apply_realtime_priority(rig, "test");
+      EXPECT_EQ(sched_getscheduler(0), SCHED_FIFO) << config::RigConfig::Transport_Name(transport);
+      EXPECT_EQ(policy_of_new_thread(), SCHED_FIFO);
+    });
+  }
 }
 
 TEST(ServicePriority, PriorityZeroLeavesSchedulingAlone) {
   on_fresh_thread([] {
-    for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP}) {
+    for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP,
+                                 config::RigConfig::DATA_SHARING}) {
       const config::RigConfig rig = rig_with(transport, 0);
       apply_realtime_priority(rig, "test");
       raise_loop_thread_priority(rig, "test");
@@ -127,9 +131,10 @@ bool drop_realtime_rights() {
 
 // The fallback path, in a child process without the rights: both steps run,
 // the service keeps normal scheduling, and the log has exactly one line
-// saying so, for either transport.
+// saying so, for every transport.
 TEST(ServicePriority, WithoutTheRightsOneLineAndNormalScheduling) {
-  for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP}) {
+  for (const auto transport : {config::RigConfig::SHARED_MEMORY, config::RigConfig::UDP,
+                               config::RigConfig::DATA_SHARING}) {
     char path[] = "/tmp/ehs-priority-XXXXXX";
     const int fd = mkstemp(path);
     ASSERT_GE(fd, 0);

@@ -86,6 +86,27 @@ TEST(RigSupervisorPlantRestart, NewRunIsSteppedSafeUntilResetArmStartThenTheRequ
   }
 }
 
+// The scenario's scheduled switches start over with a new run, at the new
+// run's samples and whatever the mode (FAULT records a switch), so the
+// supervisor names the law the controller runs (the controller makes them
+// again too: PlantRestartRelays.ANewRunMakesTheScheduledSwitchesAgain).
+TEST(RigSupervisorPlantRestart, TheScheduleStartsOverInANewRun) {
+  Rig r(true);
+  r.rig.schedule_switches({{100, "drc", true}, {200, "pid", true}});
+  r.run(0, 300);
+  ASSERT_EQ(r.rig.status().active_law, "pid");
+  ASSERT_EQ(r.rig.status().law_switches, 2u);
+  r.rig.restart_plant();
+  r.run_id = 2;
+  r.run(0, 150);
+  EXPECT_EQ(r.rig.mode(), Mode::kFault);  // a new run while RUNNING: plant lost
+  EXPECT_EQ(r.rig.status().active_law, "drc") << "the switch at sample 100, made again";
+  EXPECT_EQ(r.rig.status().law_switches, 3u);
+  r.run(150, 100);
+  EXPECT_EQ(r.rig.status().active_law, "pid");
+  EXPECT_EQ(r.rig.status().law_switches, 4u);
+}
+
 // A new run before the watchdog judged the old plant lost (a plant restarted
 // faster than the bound, or a second plant of the same name taking over):
 // the loop was RUNNING, nothing latched. The new run's first step latches
