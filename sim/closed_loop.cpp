@@ -55,7 +55,8 @@ RunResult run_closed_loop(const config::Scenario& scenario, std::string_view law
       const control::ScheduledSwitch& sw = switches[next_switch++];
       law.switch_to(sw.law, s.filtered, s.reference, u_previous, sw.keep_estimates);
       guard_in.command = supervisor::ModeCommand{0, supervisor::CommandKind::kSwitchLaw,
-                                                 std::string(control::law_name(sw.law)), {}};
+                                                 std::string(control::law_name(sw.law)), {},
+                                                 /*scheduled=*/true};
     }
     s.control = law.update(s.filtered, s.reference, dt);
     guard_in.t = t;

@@ -15,6 +15,10 @@ struct ModeCommand {
   CommandKind kind = CommandKind::kStop;
   std::string law;               // for kSwitchLaw: "pid", "drc", "narc"
   CommandSender sender;          // into the fault record of a latch it causes
+  // A scenario's scheduled switch (Scenario.law_switch), not an operator's:
+  // the controller makes it at its sample whatever the mode, so the
+  // supervisor records it in every mode too (Guard::kScheduledSwitch).
+  bool scheduled = false;
 };
 
 struct CommandAck {

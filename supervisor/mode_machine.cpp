@@ -31,6 +31,8 @@ bool guard_holds(Guard guard, const MachineInputs& in, const ModeCommand* cmd) {
       const auto& laws = laws_of(in);
       return cmd != nullptr && std::find(laws.begin(), laws.end(), cmd->law) != laws.end();
     }
+    case Guard::kScheduledSwitch:
+      return cmd != nullptr && cmd->scheduled && guard_holds(Guard::kKnownLaw, in, cmd);
     case Guard::kSeenFromStart: return !in.joined_running_loop;
     case Guard::kJoinedRunningLoop: return in.joined_running_loop;
   }

@@ -86,7 +86,8 @@ const SupervisorOutput& RigSupervisor::step(const Sensor& sample,
   std::optional<Queued> in_flight;
   if (next_scheduled_ < scheduled_.size() && scheduled_[next_scheduled_].seq <= sample.stamp.seq) {
     const RigScheduledSwitch& sw = scheduled_[next_scheduled_++];
-    in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law, CommandSender{"scenario", ""}},
+    in_flight = Queued{ModeCommand{0, CommandKind::kSwitchLaw, sw.law, CommandSender{"scenario", ""},
+                                   /*scheduled=*/true},
                        !sw.keep_estimates};
     in.command = in_flight->command;
   } else if (!queued_.empty() && !waits_for_request(queued_.front(), request.has_value(), now_ns)) {

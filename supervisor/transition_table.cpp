@@ -33,6 +33,7 @@ std::string_view to_string(Guard guard) {
     case Guard::kKnownLaw: return "LAW is a known law";
     case Guard::kSeenFromStart: return "first sample within the join window";
     case Guard::kJoinedRunningLoop: return "first sample past the join window";
+    case Guard::kScheduledSwitch: return "the scenario's scheduled switch, LAW known";
   }
   return "?";
 }

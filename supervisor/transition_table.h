@@ -50,6 +50,7 @@ enum class Guard : std::uint8_t {
   kKnownLaw,            // the law named by the command is in SupervisorConfig.law
   kSeenFromStart,       // the first sensor sample is within the join window of t = 0 (RunJoin)
   kJoinedRunningLoop,   // the first sensor sample is past it: the loop ran before this supervisor
+  kScheduledSwitch,     // a scenario's scheduled switch to a known law (ModeCommand::scheduled)
 };
 
 enum class Action : std::uint8_t {
@@ -72,7 +73,7 @@ struct Transition {
 };
 
 // clang-format off
-inline constexpr std::array<Transition, 40> kTransitions = {{
+inline constexpr std::array<Transition, 41> kTransitions = {{
   {Mode::kInit,    Event::kMeasurementValid,    Guard::kNone,               Mode::kStandby, Action::kValveNull},
   {Mode::kInit,    Event::kForceRun,            Guard::kNone,               Mode::kRunning, Action::kPassRequests},
   {Mode::kInit,    Event::kAutoRun,             Guard::kSeenFromStart,      Mode::kRunning, Action::kPassRequests},
@@ -119,6 +120,7 @@ inline constexpr std::array<Transition, 40> kTransitions = {{
   {Mode::kEstop,   Event::kReset,               Guard::kMeasurementValid,   Mode::kStandby, Action::kClearLatch},
   {Mode::kEstop,   Event::kReset,               Guard::kMeasurementInvalid, Mode::kInit,    Action::kClearLatch},
   {Mode::kEstop,   Event::kEstop,               Guard::kNone,               Mode::kEstop,   Action::kNone},
+  {Mode::kEstop,   Event::kSwitchLaw,           Guard::kScheduledSwitch,    Mode::kEstop,   Action::kRecordLaw},
 }};
 // clang-format on
 

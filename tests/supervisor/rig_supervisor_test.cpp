@@ -376,6 +376,29 @@ TEST(RigSupervisor, ScheduledSwitchesAreHandledInTheStepOfTheirSample) {
   EXPECT_EQ(s.last().u_ma, 1.0);
 }
 
+// ESTOP refuses an operator's switch, but not the scenario's: the controller
+// makes a scheduled switch at its sample whatever the mode, so the supervisor
+// must record it too, or after reset it would name a law the controller no
+// longer runs. Without Guard::kScheduledSwitch the ack was a rejection and
+// the active law stayed narc.
+TEST(RigSupervisor, AScheduledSwitchIsRecordedEvenInEstop) {
+  RigScript s;
+  s.rig.schedule_switches({{4, "drc", true}});
+  for (std::uint64_t k = 0; k < 2; ++k) s.answered(k, 1.0);
+  s.command(CommandKind::kEstop);
+  s.answered(2, 1.0);
+  ASSERT_EQ(s.rig.mode(), Mode::kEstop);
+  s.command(CommandKind::kSwitchLaw, "pid");  // an operator's: refused
+  s.answered(3, 1.0);
+  s.answered(4, 1.0);
+  EXPECT_EQ(s.rig.mode(), Mode::kEstop);
+  ASSERT_EQ(s.out.acks.size(), 3u);
+  EXPECT_FALSE(s.out.acks[1].accepted) << s.out.acks[1].reason;
+  EXPECT_TRUE(s.out.acks[2].accepted) << s.out.acks[2].reason;
+  EXPECT_EQ(s.out.acks[2].client, "scenario");
+  EXPECT_EQ(s.rig.status().active_law, "drc");
+}
+
 TEST(RigSupervisor, OperatedTakesTheControllersLawWithoutAnAck) {
   RigScript s(RigStart::kOperated);
   EXPECT_EQ(s.rig.phase(), RigPhase::kOperated);

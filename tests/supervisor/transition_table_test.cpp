@@ -63,7 +63,11 @@ TEST(TransitionTable, EveryRowFiresAsDeclared) {
     if (row.guard == Guard::kMeasurementValid) in.measurement_valid = true;
     if (row.guard == Guard::kMeasurementInvalid) in.measurement_valid = false;
     const auto kind = kind_of(row.event);
-    if (kind) in.command = ModeCommand{41, *kind, row.guard == Guard::kKnownLaw ? "drc" : "", {}};
+    const bool scheduled = row.guard == Guard::kScheduledSwitch;
+    if (kind) {
+      in.command = ModeCommand{41, *kind, row.guard == Guard::kKnownLaw || scheduled ? "drc" : "", {},
+                               scheduled};
+    }
 
     // auto_run at kT: seen from the start with a window reaching past it, joined late without.
     const RunJoin join{kT, row.guard == Guard::kSeenFromStart ? 2 * kT : kT / 2};
@@ -230,7 +234,9 @@ TEST(TransitionTable, CommandsWithoutARowAreRejectedWithTheirReason) {
 }
 
 // Every (mode, command) pair is either in the table or in the list above, so a
-// table edit cannot leave a pair without a tested answer.
+// table edit cannot leave a pair without a tested answer. A row only for the
+// scenario's scheduled switch (Guard::kScheduledSwitch) leaves an operator's
+// command of that pair rejected, so the pair stays in the list.
 TEST(TransitionTable, EveryModeCommandPairHasARowOrATestedRejection) {
   for (int m = 0; m < kModeCount; ++m) {
     for (int k = 0; k < kCommandKindCount; ++k) {
@@ -238,7 +244,8 @@ TEST(TransitionTable, EveryModeCommandPairHasARowOrATestedRejection) {
       const CommandKind kind = static_cast<CommandKind>(k);
       bool has_row = false;
       for (const Transition& row : kTransitions) {
-        has_row = has_row || (row.from == mode && row.event == command_event(kind));
+        has_row = has_row || (row.from == mode && row.event == command_event(kind) &&
+                              row.guard != Guard::kScheduledSwitch);
       }
       int listed = 0;
       for (const Rejection& r : expected_rejections()) listed += (r.mode == mode && r.kind == kind);
