@@ -231,8 +231,8 @@ int task_policy(const std::string& task_dir) {
 }
 
 // cpu_affinity pins every thread of a service, the DDS ones included; with
-// realtime_priority on shared memory the loop thread runs SCHED_FIFO while
-// the participant's threads (event, receive) keep normal scheduling.
+// realtime_priority the threads that carry the loop run SCHED_FIFO
+// (services/app/realtime_priority.h).
 TEST(RigIntegration, PinnedServiceRunsEveryThreadOnItsCpuAndFifoOnlyWhereTheLoopIs) {
   cpu_set_t mine;
   CPU_ZERO(&mine);
@@ -242,38 +242,51 @@ TEST(RigIntegration, PinnedServiceRunsEveryThreadOnItsCpuAndFifoOnlyWhereTheLoop
     if (CPU_ISSET(c, &mine)) cpu = c;
   }
   ASSERT_GE(cpu, 0);
-  const ts::ScopedDir tmp;
-  const std::string& dir = tmp.path;
-  ts::write_text(dir + "/pinned.pbtxt", "clock: REAL_TIME\nrealtime_priority: 10\n"
-                                        "cpu_affinity { service: \"ehs-filter\" cpus: " +
-                                            std::to_string(cpu) + " }\n");
-  ChildProcess filter("ehs-filter",
-                      {ts::bin("ehs-filter"), "--rig", dir + "/pinned.pbtxt", "--domain", "164"},
-                      dir + "/filter.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // participant and readers exist
-  ASSERT_TRUE(filter.running()) << ts::read_text(dir + "/filter.log");
-  const std::string proc = "/proc/" + std::to_string(filter.pid()) + "/task";
-  int threads = 0, fifo = 0, normal = 0;
-  for (const auto& task : std::filesystem::directory_iterator(proc)) {
-    ++threads;
-    EXPECT_EQ(task_status(task.path(), "Cpus_allowed_list"), std::to_string(cpu)) << task.path();
-    const int policy = task_policy(task.path());
-    fifo += policy == SCHED_FIFO ? 1 : 0;
-    normal += policy == SCHED_OTHER ? 1 : 0;
+  // With data-sharing the readers' listeners carry the loop and the
+  // participant's own threads stay normal; on the shared-memory transport
+  // (the default) its receive threads carry the loop, so every thread is FIFO.
+  for (const bool data_sharing : {false, true}) {
+    SCOPED_TRACE(data_sharing ? "DATA_SHARING" : "SHARED_MEMORY");
+    const ts::ScopedDir tmp;
+    const std::string& dir = tmp.path;
+    ts::write_text(dir + "/pinned.pbtxt",
+                   std::string("clock: REAL_TIME\nrealtime_priority: 10\n") +
+                       (data_sharing ? "transport: DATA_SHARING\n" : "") +
+                       "cpu_affinity { service: \"ehs-filter\" cpus: " + std::to_string(cpu) +
+                       " }\n");
+    ChildProcess filter("ehs-filter",
+                        {ts::bin("ehs-filter"), "--rig", dir + "/pinned.pbtxt", "--domain", "164"},
+                        dir + "/filter.log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // participant and readers exist
+    ASSERT_TRUE(filter.running()) << ts::read_text(dir + "/filter.log");
+    const std::string proc = "/proc/" + std::to_string(filter.pid()) + "/task";
+    int threads = 0, fifo = 0, normal = 0;
+    for (const auto& task : std::filesystem::directory_iterator(proc)) {
+      ++threads;
+      EXPECT_EQ(task_status(task.path(), "Cpus_allowed_list"), std::to_string(cpu)) << task.path();
+      const int policy = task_policy(task.path());
+      fifo += policy == SCHED_FIFO ? 1 : 0;
+      normal += policy == SCHED_OTHER ? 1 : 0;
+    }
+    EXPECT_GE(threads, 4) << "the DDS threads exist";
+    const std::string log_now = ts::read_text(dir + "/filter.log");
+    if (log_now.find("real-time scheduling refused") == std::string::npos) {
+      EXPECT_EQ(task_policy(proc + "/" + std::to_string(filter.pid())), SCHED_FIFO) << "the loop thread";
+      if (data_sharing) {
+        EXPECT_GE(normal, 1) << "the participant's threads keep normal scheduling";
+        EXPECT_GE(fifo, 1);
+      } else {
+        EXPECT_EQ(normal, 0) << "the transport's receive threads carry the loop";
+        EXPECT_EQ(fifo, threads);
+      }
+    }
+    filter.signal(SIGTERM);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (filter.running() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    EXPECT_TRUE(filter.exited_ok()) << filter.describe();
   }
-  EXPECT_GE(threads, 4) << "the DDS threads exist";
-  const std::string log_now = ts::read_text(dir + "/filter.log");
-  if (log_now.find("real-time scheduling refused") == std::string::npos) {
-    EXPECT_EQ(task_policy(proc + "/" + std::to_string(filter.pid())), SCHED_FIFO) << "the loop thread";
-    EXPECT_GE(normal, 1) << "the participant's threads keep normal scheduling";
-    EXPECT_GE(fifo, 1);
-  }
-  filter.signal(SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (filter.running() && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  EXPECT_TRUE(filter.exited_ok()) << filter.describe();
 }
 
 // Lockstep with the DDS deadline asked for (RigTiming.lockstep_deadline):
