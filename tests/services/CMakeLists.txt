@@ -181,12 +181,10 @@ endif()
 # Issue 11: a repeatedly stopped controller takes no peer down on the default
 # shared-memory rig (domain 215; ~25 s).
 if(TARGET ehsctl)
-  add_executable(services_stopped_peer_test stopped_peer_integration_test.cpp)
-  target_include_directories(services_stopped_peer_test PRIVATE ${CMAKE_SOURCE_DIR})
-  target_link_libraries(services_stopped_peer_test PRIVATE ehs_rig_launcher GTest::gtest_main
-    ehs_warnings)
-  gtest_discover_tests(services_stopped_peer_test DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS integration)
+  ehs_add_test(services_stopped_peer_test
+    SOURCES stopped_peer_integration_test.cpp
+    LIBS ehs_rig_launcher
+    LABELS integration)
   target_compile_definitions(services_stopped_peer_test PRIVATE ${EHS_RIG_TEST_DEFS}
     EHSCTL_BIN="$<TARGET_FILE:ehsctl>")
   add_dependencies(services_stopped_peer_test ehs-rig ehs-sim ehsctl)
