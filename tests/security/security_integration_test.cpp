@@ -257,21 +257,6 @@ TEST_F(SecureRig, SecureLockstepEqualsEhsSimAtEveryProtectionLevel) {
   }
 }
 
-// UDP datagrams this network namespace has received (/proc/net/snmp, Udp
-// InDatagrams); the DDS tests run in a namespace of their own.
-unsigned long long udp_datagrams_received() {
-  std::istringstream snmp(ts::read_text("/proc/net/snmp"));
-  std::string header, values;
-  while (std::getline(snmp, header) && std::getline(snmp, values)) {
-    if (header.rfind("Udp:", 0) != 0) continue;
-    std::istringstream h(header), v(values);
-    for (std::string name, value; h >> name && v >> value;) {
-      if (name == "InDatagrams") return std::stoull(value);
-    }
-  }
-  return 0;
-}
-
 // With payloads encrypted the loop cannot use data-sharing; on one host
 // (transport SHARED_MEMORY) its samples travel by the shared-memory
 // transport alone (services/pubsub/locator_preference.h). Fast DDS 2.9.1
@@ -282,11 +267,11 @@ TEST_F(SecureRig, EncryptedLoopTravelsBySharedMemoryAlone) {
   constexpr double kSeconds = 3;
   const auto steps = static_cast<unsigned long long>(kSeconds * 1000);
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kSeconds);
-  const unsigned long long before = udp_datagrams_received();
+  const unsigned long long before = ts::udp_datagrams_received();
   const ts::Output rig = rig_run(tmp.path, scenario, 191,
                                  {"--keystore", rig_ks(), "--protection", "encrypt", "--rig",
                                   rig_file()});
-  const unsigned long long datagrams = udp_datagrams_received() - before;
+  const unsigned long long datagrams = ts::udp_datagrams_received() - before;
   ASSERT_EQ(rig.exit_code, 0) << rig.text;
   EXPECT_LT(datagrams, steps) << datagrams << " UDP datagrams in a run of " << steps << " steps";
   expect_equals_sim(tmp.path, scenario, tmp.path + "/rig.csv");

@@ -141,4 +141,20 @@ inline long count_before(const std::string& text, const std::string& suffix) {
   return std::stol(text.substr(start, at - start));
 }
 
+// UDP datagrams this network namespace has received (/proc/net/snmp, Udp
+// InDatagrams): what went over UDP rather than shared memory during a run
+// (the integration tests run one at a time).
+inline unsigned long long udp_datagrams_received() {
+  std::istringstream snmp(read_text("/proc/net/snmp"));
+  std::string header, values;
+  while (std::getline(snmp, header) && std::getline(snmp, values)) {
+    if (header.rfind("Udp:", 0) != 0) continue;
+    std::istringstream h(header), v(values);
+    for (std::string name, value; h >> name && v >> value;) {
+      if (name == "InDatagrams") return std::stoull(value);
+    }
+  }
+  return 0;
+}
+
 }  // namespace ehs::services::testing_support

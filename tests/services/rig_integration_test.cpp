@@ -25,7 +25,11 @@ namespace {
 
 namespace ts = testing_support;
 
-// ehs-rig run in lockstep gives the byte-identical trace of ehs-sim run.
+// ehs-rig run in lockstep gives the byte-identical trace of ehs-sim run. Its
+// loop travels by shared memory alone (services/pubsub/locator_preference.h):
+// Fast DDS 2.9.1 would also send each sample over UDP loopback to a reader
+// that announces both (5.4 datagrams per step, docs/security.md), so fewer
+// datagrams than steps means only discovery and the state topics' few.
 void expect_rig_equals_sim(const char* condition, int domain, bool noisy) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
@@ -40,8 +44,11 @@ void expect_rig_equals_sim(const char* condition, int domain, bool noisy) {
   }
   const ts::Output sim = ts::run(sim_args, dir + "/sim.log");
   ASSERT_EQ(sim.exit_code, 0) << sim.text;
+  const unsigned long long datagrams_before = ts::udp_datagrams_received();
   const ts::Output rig = ts::run(rig_args, dir + "/rig.log");
+  const unsigned long long datagrams = ts::udp_datagrams_received() - datagrams_before;
   ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  EXPECT_LT(datagrams, 20000u) << datagrams << " UDP datagrams in a lockstep run of 20 000 steps";
   const std::string a = ts::read_text(dir + "/sim.csv");
   const std::string b = ts::read_text(dir + "/rig.csv");
   ASSERT_GT(a.size(), 1000u);
