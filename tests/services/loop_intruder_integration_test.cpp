@@ -10,7 +10,11 @@
 // sent. Domain 232; the tests share it, so they run serially.
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -18,8 +22,10 @@
 #include <gtest/gtest.h>
 
 #include "config/config_loader.h"
+#include "controller/reference_generator.h"
 #include "hand_started_rig.h"
 #include "integration_helpers.h"
+#include "services/app/trace_files.h"
 
 namespace ehs::services {
 namespace {
@@ -33,6 +39,45 @@ struct Case {
   const char* consumer_log;  // the run folder's log of a consumer that must name it
 };
 
+// The intruder on `topic` (with `seq`, if given), running once this returns.
+std::unique_ptr<ChildProcess> start_intruder(const std::string& dir, const char* topic,
+                                             const std::string& seq) {
+  std::vector<std::string> intruder_args = {
+      INTRUDER_BIN, "--domain", kDomain, "--qos", config::resolve_config_path("qos/ehs_qos.xml"),
+      "--writers", topic};
+  if (!seq.empty()) intruder_args.insert(intruder_args.end(), {"--seq", seq});
+  auto intruder = std::make_unique<ChildProcess>("security-intruder", intruder_args,
+                                                 dir + "/intruder.log");
+  const auto up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (ts::read_text(dir + "/intruder.log").find("running on domain") == std::string::npos &&
+         std::chrono::steady_clock::now() < up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return intruder;
+}
+
+// Stops the intruder; it must have been matched and have sent.
+void stop_intruder_and_check_it_sent(ChildProcess& intruder, const std::string& dir,
+                                     const char* topic) {
+  ::kill(intruder.pid(), SIGTERM);
+  intruder.stop(std::chrono::milliseconds(5000));
+  const std::string report = ts::read_text(dir + "/intruder.log");
+  const std::string writer_line = std::string("intruder: ") + topic + " writer: matched ";
+  const auto at = report.find(writer_line);
+  ASSERT_NE(at, std::string::npos) << report;
+  const std::string line = report.substr(at, report.find('\n', at) - at);
+  EXPECT_EQ(line.find("matched 0,"), std::string::npos) << "the intruder never matched: " << line;
+  EXPECT_EQ(line.find("sent 0"), std::string::npos) << "the intruder sent nothing: " << line;
+}
+
+void expect_named_by_consumer(const std::string& dir, const Case& c) {
+  const std::string log = ts::read_text(dir + "/run/" + c.consumer_log);
+  EXPECT_NE(log.find(std::string("foreign writer on ") + c.topic + " from participant "),
+            std::string::npos)
+      << c.consumer_log << ":\n" << log;
+  EXPECT_NE(log.find("(intruder)"), std::string::npos) << log;
+}
+
 void run_with_intruder(const Case& c, const std::string& seq) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
@@ -42,29 +87,12 @@ void run_with_intruder(const Case& c, const std::string& seq) {
                                  dir + "/sim.log");
   ASSERT_EQ(sim.exit_code, 0) << sim.text;
 
-  std::vector<std::string> intruder_args = {
-      INTRUDER_BIN, "--domain", kDomain, "--qos", config::resolve_config_path("qos/ehs_qos.xml"),
-      "--writers", c.topic};
-  if (!seq.empty()) intruder_args.insert(intruder_args.end(), {"--seq", seq});
-  ChildProcess intruder("security-intruder", intruder_args, dir + "/intruder.log");
-  const auto up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (ts::read_text(dir + "/intruder.log").find("running on domain") == std::string::npos &&
-         std::chrono::steady_clock::now() < up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  const auto intruder = start_intruder(dir, c.topic, seq);
   const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
                                   "--domain", kDomain, "--out", dir + "/rig.csv", "--keep",
                                   dir + "/run"},
                                  dir + "/rig.log", 300);
-  ::kill(intruder.pid(), SIGTERM);
-  intruder.stop(std::chrono::milliseconds(5000));
-  const std::string report = ts::read_text(dir + "/intruder.log");
-  const std::string writer_line = std::string("intruder: ") + c.topic + " writer: matched ";
-  const auto at = report.find(writer_line);
-  ASSERT_NE(at, std::string::npos) << report;
-  const std::string line = report.substr(at, report.find('\n', at) - at);
-  EXPECT_EQ(line.find("matched 0,"), std::string::npos) << "the intruder never matched: " << line;
-  EXPECT_EQ(line.find("sent 0"), std::string::npos) << "the intruder sent nothing: " << line;
+  stop_intruder_and_check_it_sent(*intruder, dir, c.topic);
 
   ASSERT_EQ(rig.exit_code, 0) << rig.text;
   const std::string a = ts::read_text(dir + "/sim.csv");
@@ -72,11 +100,52 @@ void run_with_intruder(const Case& c, const std::string& seq) {
   ASSERT_GT(a.size(), 1000u);
   EXPECT_TRUE(a == b) << "the run with an intruder on " << c.topic
                       << " differs from the undisturbed one (ehs-sim's): " << dir;
-  const std::string log = ts::read_text(dir + "/run/" + c.consumer_log);
-  EXPECT_NE(log.find(std::string("foreign writer on ") + c.topic + " from participant "),
-            std::string::npos)
-      << c.consumer_log << ":\n" << log;
-  EXPECT_NE(log.find("(intruder)"), std::string::npos) << log;
+  expect_named_by_consumer(dir, c);
+}
+
+// Real time, where the undisturbed run is not ehs-sim's to the bit: the
+// intruder's +8 mA commands or requests answering every sample never reach
+// the valve (no applied current is the intruder's 8 mA: NARC stays below 6
+// mA here), and the piston tracks the reference within kRealTimeErrorBoundM
+// over the last second, as a run without it does; the plant's valve would
+// otherwise drive it onto its end stop (issue 11, finding 1). On a loaded
+// host late requests must not fault the run (the miss policy's subject).
+constexpr double kRealTimeErrorBoundM = 0.005;
+constexpr double kIntruderMa = 8.0;  // tests/security/security_intruder.cpp kIntruderCurrentMa
+
+void run_real_time_with_intruder(const Case& c) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  config::Scenario scen = config::load_scenario("condition1_nominal.pbtxt");
+  scen.set_duration_s(3.0);
+  ts::never_escalate_misses(scen);
+  ts::set_lost_periods(scen, 1000);
+  const std::string scenario = ts::write_scenario(dir, scen);
+  const std::string rig_file = dir + "/rig.pbtxt";
+  ts::write_text(rig_file, "clock: REAL_TIME\ntiming { liveliness_lease_s: 5 max_held_commands: 1000 }\n");
+  const auto intruder = start_intruder(dir, c.topic, "");
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--controller", "narc",
+                                  "--rig", rig_file, "--domain", kDomain, "--keep", dir + "/run"},
+                                 dir + "/rig.log", 300);
+  stop_intruder_and_check_it_sent(*intruder, dir, c.topic);
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  const std::vector<PlantTraceRow> trace = read_plant_trace(dir + "/run/plant.csv");
+  ASSERT_GT(trace.size(), 2000u);
+  const control::ReferenceGenerator reference(scen.reference());
+  std::size_t intruders = 0;
+  double max_error = 0.0;
+  for (const PlantTraceRow& r : trace) {
+    intruders += r.u_applied_ma == kIntruderMa ? 1 : 0;
+    if (r.t >= trace.back().t - 1.0) {
+      max_error = std::max(max_error, std::fabs(r.truth.x1 - reference.at(r.t).xd));
+    }
+  }
+  std::printf("real time, intruder on %s: %zu of %zu samples applied its %.0f mA; max |x1 - xd| "
+              "over the last second %.2f mm\n",
+              c.topic, intruders, trace.size(), kIntruderMa, max_error * 1e3);
+  EXPECT_EQ(intruders, 0u);
+  EXPECT_LE(max_error, kRealTimeErrorBoundM);
+  expect_named_by_consumer(dir, c);
 }
 
 const Case kValveCommand{"ehs/valve_command", "ehs-plant.log"};
@@ -91,6 +160,13 @@ TEST(LoopIntruder, ForeignValveRequestsNeverReachTheSupervisor) {
 TEST(LoopIntruder, ForeignSensorSamplesNeverReachTheFilter) { run_with_intruder(kSensorSample, ""); }
 TEST(LoopIntruder, ForeignFilteredStatesNeverReachTheController) {
   run_with_intruder(kFilteredState, "");
+}
+
+TEST(LoopIntruder, RealTimeForeignValveCommandsNeverReachThePlant) {
+  run_real_time_with_intruder(kValveCommand);
+}
+TEST(LoopIntruder, RealTimeForeignValveRequestsNeverReachTheValve) {
+  run_real_time_with_intruder(kValveRequest);
 }
 
 // Finding 2 from a foreign writer: seq = 2^62 on each loop topic. Pairing
