@@ -106,9 +106,11 @@ void run_with_intruder(const Case& c, const std::string& seq) {
 // Real time, where the undisturbed run is not ehs-sim's to the bit: the
 // intruder's +8 mA commands or requests answering every sample never reach
 // the valve (no applied current is the intruder's 8 mA: NARC stays below 6
-// mA here), and the piston tracks the reference within kRealTimeErrorBoundM
-// over the last second, as a run without it does; the plant's valve would
-// otherwise drive it onto its end stop (issue 11, finding 1). On a loaded
+// mA here), its false sensor samples and filtered states never reach the
+// filter and the controller, and the piston tracks the reference within
+// kRealTimeErrorBoundM over the last second, as a run without it does; the
+// plant's valve would otherwise drive it onto its end stop (issue 11,
+// finding 1). On a loaded
 // host late requests must not fault the run (the miss policy's subject).
 constexpr double kRealTimeErrorBoundM = 0.005;
 constexpr double kIntruderMa = 8.0;  // tests/security/security_intruder.cpp kIntruderCurrentMa
@@ -167,6 +169,12 @@ TEST(LoopIntruder, RealTimeForeignValveCommandsNeverReachThePlant) {
 }
 TEST(LoopIntruder, RealTimeForeignValveRequestsNeverReachTheValve) {
   run_real_time_with_intruder(kValveRequest);
+}
+TEST(LoopIntruder, RealTimeForeignSensorSamplesNeverReachTheFilter) {
+  run_real_time_with_intruder(kSensorSample);
+}
+TEST(LoopIntruder, RealTimeForeignFilteredStatesNeverReachTheController) {
+  run_real_time_with_intruder(kFilteredState);
 }
 
 // Finding 2 from a foreign writer: seq = 2^62 on each loop topic. Pairing
