@@ -9,6 +9,9 @@ LauncherReports::LauncherReports(DdsParticipant& dds) {
       topics::kServiceState, TopicKind::kState, [this](const msg::ServiceState& m, std::int64_t) {
         std::lock_guard<std::mutex> lock(mu_);
         states_[m.service().to_string()] = m;
+        if (m.state() == msg::LIFECYCLE_ACTIVE) {
+          first_active_.emplace(m.service().to_string(), std::chrono::steady_clock::now());
+        }
       });
   stats_reader_ = dds.subscribe<msg::TimingStats>(
       topics::kTimingStats, TopicKind::kState, [this](const msg::TimingStats& m, std::int64_t) {
@@ -28,6 +31,14 @@ bool LauncherReports::active(const std::string& service) const {
   std::lock_guard<std::mutex> lock(mu_);
   const auto it = states_.find(service);
   return it != states_.end() && it->second.state() == msg::LIFECYCLE_ACTIVE;
+}
+
+std::optional<std::chrono::steady_clock::time_point> LauncherReports::first_active(
+    const std::string& service) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  const auto it = first_active_.find(service);
+  if (it == first_active_.end()) return std::nullopt;
+  return it->second;
 }
 
 std::string LauncherReports::detail(const std::string& service) const {

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -148,9 +149,29 @@ void await_recorder_matched(const RigRunRequest& req, RigProcesses& procs,
   throw RigFailure(text);
 }
 
+// "all four services active after X s": from ehs-rig's start until the last loop
+// service was first heard ACTIVE (discovery, secure and start-up handshakes;
+// rig_bench reads it, docs/benchmarks.md). True once said.
+bool announce_all_active(const RigRunRequest& req, RigProcesses& procs,
+                         const LauncherReports& reports,
+                         std::chrono::steady_clock::time_point t_start) {
+  std::chrono::steady_clock::time_point last = t_start;
+  for (const char* s : kLoopServices) {
+    const auto at = reports.first_active(s);
+    if (!at) return false;
+    last = std::max(last, *at);
+  }
+  char after[32];
+  std::snprintf(after, sizeof after, "%.2f", std::chrono::duration<double>(last - t_start).count());
+  procs.say(std::string("all four services active after ") + after + " s; running " +
+            req.scenario.name() + " with " + req.law);
+  return true;
+}
+
 // Until the plant ends the scenario: any other process that ends, or the
-// run's time limit, is a failure.
-void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const LauncherReports& reports,
+// run's time limit, is a failure. True when "all four services active" was said.
+
+bool run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const LauncherReports& reports,
                     ChildProcess& plant, std::chrono::steady_clock::time_point t_start) {
   const double timeout_s = req.timeout_s > 0 ? req.timeout_s
                                              : req.rig.timing().startup_timeout_s() +
@@ -169,19 +190,7 @@ void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
                " before the scenario completed",
            *c);
     }
-    if (!all_active) {
-      all_active = true;
-      for (const char* s : kLoopServices) all_active = all_active && reports.active(s);
-      if (all_active) {
-        // Discovery, the secure handshakes and the start-up handshake, from
-        // ehs-rig's start: rig_bench reads it (docs/benchmarks.md).
-        char after[32];
-        std::snprintf(after, sizeof after, "%.2f",
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
-        procs.say(std::string("all four services active after ") + after + " s; running " +
-                  req.scenario.name() + " with " + req.law);
-      }
-    }
+    if (!all_active) all_active = announce_all_active(req, procs, reports, t_start);
     if (std::chrono::steady_clock::now() > deadline) {
       fail(req, procs, reports, "the run did not finish within " + std::to_string(timeout_s) + " s",
            plant);
@@ -199,6 +208,7 @@ void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
              plant.describe(),
          plant);
   }
+  return all_active;
 }
 
 // The scenario is complete: the others stop cleanly (SIGTERM: safe state,
@@ -262,8 +272,10 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
   ChildProcess& plant = procs.start(
       topics::kServicePlant,
       service_argv(req, files, topics::kServicePlant, {"--trace-out", files.plant_record}));
-  run_to_the_end(req, procs, reports, plant, t_start);
+  const bool announced = run_to_the_end(req, procs, reports, plant, t_start);
   stop_services(procs, plant);
+  // A run shorter than ehs-rig's own discovery: the reports came late.
+  if (!announced) announce_all_active(req, procs, reports, t_start);
   return collect_result(req, files, reports, t_start);
 }
 
