@@ -170,7 +170,6 @@ bool announce_all_active(const RigRunRequest& req, RigProcesses& procs,
 
 // Until the plant ends the scenario: any other process that ends, or the
 // run's time limit, is a failure. True when "all four services active" was said.
-
 bool run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const LauncherReports& reports,
                     ChildProcess& plant, std::chrono::steady_clock::time_point t_start) {
   const double timeout_s = req.timeout_s > 0 ? req.timeout_s

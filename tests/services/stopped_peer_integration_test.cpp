@@ -15,8 +15,9 @@
 // The test stops the controller of a running lockstep rig again and again,
 // each time past the lock timeout, and after each stop every other service
 // must still be running. The control: EHS_STOPPED_PEER_TRANSPORT=DATA_SHARING
-// runs the same test with data-sharing, and there the supervisor died within
-// 1-7 stops in each of five runs (docs/distributed-rig.md, "Known limits").
+// runs the same test with data-sharing, and there it failed in 2 of 3 runs
+// (the supervisor died in stop 9, the filter in stop 3; docs/distributed-rig.md,
+// "Known limits").
 // Domain 215.
 #include <signal.h>
 
