@@ -55,14 +55,20 @@ void LoopWatchdog::restart_plant() {
   filter_bound_ = {};
 }
 
-bool LoopWatchdog::plant_owes() const {
-  if (!sensor_seq_ || !answered_seq_) return false;
-  // Nothing after the run's last sample. A real-time plant that overran at the
-  // end skips its last samples unpublished: the final bound is a tail, not one.
+bool LoopWatchdog::past_the_end() const {
+  // Real time: a plant that overran at the end skips its last samples
+  // unpublished, so the final bound is a tail, not one sample.
   const std::uint64_t tail =
       s_.lockstep ? 1 : 1 + static_cast<std::uint64_t>(s_.plant_lost_ns / s_.period_ns);
-  if (s_.samples > 0 && *sensor_seq_ + tail >= s_.samples) return false;
-  return !s_.lockstep || *answered_seq_ >= *sensor_seq_;
+  return s_.samples > 0 && *sensor_seq_ + tail >= s_.samples;
+}
+
+bool LoopWatchdog::plant_owes() const {
+  if (!sensor_seq_) return false;
+  if (!s_.lockstep) return answered_seq_ && !past_the_end();
+  // Lockstep: a re-send while the newest is pending, the next sample once it
+  // was answered (none after the last).
+  return pending() ? s_.pending_lost_ns > 0 : !past_the_end();
 }
 
 bool LoopWatchdog::confirmed(Bound& b, std::int64_t since, std::int64_t bound,
@@ -83,10 +89,13 @@ bool LoopWatchdog::poll(std::int64_t now_ns) {
     plant_bound_ = {};
     plant_lost_.clear();
   } else {
-    // Lockstep: owed from the answer on; real time: from the newest sample.
-    const std::int64_t since = s_.lockstep ? std::max(plant_heard_ns_, answered_ns_)
-                                           : plant_heard_ns_;
-    if (confirmed(plant_bound_, since, s_.plant_lost_ns, now_ns)) {
+    // Lockstep: the next sample from the answer on, a re-send from the
+    // newest send; real time: from the newest sample.
+    const bool resend = s_.lockstep && pending();
+    const std::int64_t since =
+        s_.lockstep && !resend ? std::max(plant_heard_ns_, answered_ns_) : plant_heard_ns_;
+    const std::int64_t bound = resend ? s_.pending_lost_ns : s_.plant_lost_ns;
+    if (confirmed(plant_bound_, since, bound, now_ns)) {
       if (plant_lost_.empty()) {
         plant_lost_ = "plant lost: no sensor sample for " + ms_text(now_ns - since) +
                       " of wall time after sample " + std::to_string(*sensor_seq_);
@@ -98,6 +107,8 @@ bool LoopWatchdog::poll(std::int64_t now_ns) {
   if (!filtered_seq_ || !unfiltered_since_ns_) {
     filter_bound_ = {};
     filter_lost_.clear();
+  } else if (filter_lost_.empty() && !plant_sent_after(*unfiltered_since_ns_)) {
+    filter_bound_ = {};  // it may lack only what the plant never sent it
   } else if (confirmed(filter_bound_, *unfiltered_since_ns_, s_.filter_lost_ns, now_ns)) {
     if (filter_lost_.empty()) {
       filter_lost_ = "filter lost: no filtered state for " +

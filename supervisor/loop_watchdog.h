@@ -8,16 +8,20 @@
 //                sample, no re-send) for plant_lost_ns. It owes one in real
 //                time once the supervisor answered any sample (the plant
 //                then ticks every period), in lockstep once the newest
-//                sample was answered (before that the loop waits for the
-//                controller, which is the stall watchdog's business). Nothing
-//                is owed after the run's last sample (real time: within
-//                plant_lost_ns of it, since a plant that overran at the end
-//                skips its last samples unpublished).
+//                sample was answered, and while it is pending a re-send every
+//                resend interval (plant_node.h; the controller's stall is the
+//                stall watchdog's business, a plant that stops re-sending is
+//                lost: pending_lost_ns). Nothing is owed after the run's last
+//                sample (real time: within plant_lost_ns of it, since a plant
+//                that overran at the end skips its last samples unpublished).
 //   filter lost: a sensor sample the supervisor received (new, or a lockstep
 //                re-send, which a live filter answers again) has had no filtered
-//                state of its seq or later for filter_lost_ns. Judged only once
-//                the filter has been heard (its start-up is the start-up
-//                timeout's business).
+//                state of its seq or later for filter_lost_ns, and the plant
+//                sent again since (the next sample, or a re-send): the filter
+//                had a second chance. A plant killed between its sends reaches
+//                the supervisor but not the filter (seen over UDP), and it is
+//                the one lost. Judged only once the filter has been heard (its
+//                start-up is the start-up timeout's business).
 // A verdict needs two polls at least one period apart past the bound, so a
 // supervisor that was itself descheduled (its readers' samples still queued)
 // does not blame the plant. It clears when the producer is heard again.
@@ -36,6 +40,11 @@ struct LoopWatchdogSettings {
   std::int64_t plant_lost_ns = 0;
   std::int64_t filter_lost_ns = 0;  // LoopWatchdog.filter_lost_periods x T
   std::uint64_t samples = 0;        // samples in the run (last seq samples-1); 0: unknown
+  // Lockstep: a pending sample's re-send (RigTiming.lockstep_resend_s) is owed;
+  // none for this long is "plant lost": at least plant_lost_ns and
+  // LoopWatchdog.plant_lost_resends re-send intervals. 0: re-sends unknown,
+  // a pending sample owes nothing.
+  std::int64_t pending_lost_ns = 0;
 };
 
 class LoopWatchdog {
@@ -51,6 +60,13 @@ class LoopWatchdog {
   bool poll(std::int64_t now_ns);
   // Forget the plant's progress: a new incarnation starts again at seq 0.
   void restart_plant();
+
+  // The plant sent something (a re-send, a newer sample) after wall time t:
+  // its peers had a second chance at what they lack. Lockstep with re-sends
+  // unknown (pending_lost_ns 0): always, since nothing else can be judged.
+  bool plant_sent_after(std::int64_t t) const {
+    return (s_.lockstep && s_.pending_lost_ns == 0) || plant_heard_ns_ > t;
+  }
 
   // "plant lost: no sensor sample for 12 ms of wall time after sample 1234", or empty.
   const std::string& plant_lost() const { return plant_lost_; }
@@ -71,6 +87,8 @@ class LoopWatchdog {
   };
   // Past `bound` since `since` at two polls a period apart.
   bool confirmed(Bound& b, std::int64_t since, std::int64_t bound, std::int64_t now) const;
+  bool pending() const { return sensor_seq_ && (!answered_seq_ || *answered_seq_ < *sensor_seq_); }
+  bool past_the_end() const;
   bool plant_owes() const;
 
   LoopWatchdogSettings s_;

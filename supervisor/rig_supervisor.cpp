@@ -20,8 +20,13 @@ LoopWatchdogSettings watchdog_settings(const config::SupervisorConfig& c,
   const auto bound = [&](std::uint32_t periods) {
     return std::max(static_cast<std::int64_t>(periods) * t.period_ns, floor_ns);
   };
-  return {t.lockstep, t.period_ns, bound(w.plant_lost_periods()), bound(w.filter_lost_periods()),
-          t.samples};
+  const std::int64_t plant_lost_ns = bound(w.plant_lost_periods());
+  const std::int64_t pending_lost_ns =
+      t.lockstep && t.resend_ns > 0
+          ? std::max(plant_lost_ns, static_cast<std::int64_t>(w.plant_lost_resends()) * t.resend_ns)
+          : 0;
+  return {t.lockstep,      t.period_ns, plant_lost_ns, bound(w.filter_lost_periods()),
+          t.samples,       pending_lost_ns};
 }
 
 }  // namespace
@@ -342,6 +347,7 @@ void RigSupervisor::poll(std::int64_t now_ns) {
   if (watchdog_.poll(now_ns)) loop_verdict(now_ns);
   if (timing_.lockstep && !answers_alone() && phase_ == RigPhase::kStarted && stepped_seq_ &&
       pending() && watchdog_.filter_answered(newest_->stamp.seq) &&
+      watchdog_.plant_sent_after(newest_->arrival_ns) &&
       now_ns - newest_->arrival_ns > timing_.stall_ns) {
     stalled_ = true;
     controller_lost("controller stalled: no valve request for the pending sample at " +

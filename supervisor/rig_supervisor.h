@@ -178,6 +178,10 @@ struct RigTimingSettings {
   // still step its own sample (RigTiming.late_answer_periods); 0: a miss is
   // stepped as soon as the next sample arrives.
   std::uint32_t late_answer_periods = 0;
+  // Lockstep: the plant's re-send interval of a pending sample
+  // (RigTiming.lockstep_resend_s), the unit of its silence; 0: unknown (a
+  // pending lockstep sample then owes the watchdog nothing).
+  std::int64_t resend_ns = 0;
 };
 
 class RigSupervisor {

@@ -222,8 +222,16 @@ TEST(RigLoop, StalledControllerDetectedByTheLockstepWatchdog) {
   rig.controller_dead = true;  // alive but silent: no liveliness event
   rig.bus.pump();
   EXPECT_FALSE(rig.supervisor.safe_state());
-  rig.supervisor.poll(rig.settings.stall_ns / 2);
-  EXPECT_FALSE(rig.supervisor.safe_state());
+  // The plant re-sends the pending sample meanwhile, as a live one does (a
+  // plant that does not is the one lost, loop_watchdog.h).
+  for (std::int64_t now = rig.settings.resend_ns; now <= rig.settings.stall_ns;
+       now += rig.settings.resend_ns) {
+    rig.bus.set_now(now);
+    rig.plant.poll(now);
+    rig.bus.pump();
+    rig.supervisor.poll(now);
+    ASSERT_FALSE(rig.supervisor.safe_state()) << now;
+  }
   rig.supervisor.poll(rig.settings.stall_ns + 1);
   EXPECT_TRUE(rig.supervisor.safe_state());
   EXPECT_NE(rig.supervisor.fault_reason().find("stalled"), std::string::npos);

@@ -18,6 +18,7 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kT = kMs;  // the sample period
+constexpr std::int64_t kResend = 20 * kMs;  // RigTiming.lockstep_resend_s
 
 LoopWatchdogSettings settings(bool lockstep, std::uint64_t samples = 0) {
   return {lockstep, kT, 10 * kT, 10 * kT, samples};
@@ -144,6 +145,113 @@ TEST(LoopWatchdog, FilterThatStopsIsLostOnlyOnceHeard) {
   EXPECT_TRUE(w.plant_lost().empty());
 }
 
+// Lockstep with re-sends known: a pending sample not re-sent for 3 re-send
+// intervals (60 ms, above the 10 ms plant bound) is the plant lost.
+LoopWatchdogSettings with_resends(bool lockstep) {
+  LoopWatchdogSettings s = settings(lockstep);
+  if (lockstep) s.pending_lost_ns = 3 * kResend;
+  return s;
+}
+
+// Seen in CI over UDP: a lockstep plant killed between its sends of sample
+// 2055 reached the supervisor but not the filter; the pending sample owed
+// nothing, so "filter lost" fired. A live plant re-sends a pending sample
+// every resend interval: one that sends no re-send is lost, and the filter
+// is judged only on a sample the plant sent again (its second chance).
+TEST(LoopWatchdog, LockstepPendingSampleThatIsNeverReSentIsThePlantLostNotTheFilter) {
+  for (bool resent : {false, true}) {
+    SCOPED_TRACE(resent ? "control: the plant re-sends, the filter is dead" : "the plant died");
+    LoopWatchdog w(with_resends(true));
+    for (std::uint64_t k = 0; k < 50; ++k) {
+      const std::int64_t at = static_cast<std::int64_t>(k) * kT;
+      w.on_sensor(k, at);
+      w.on_filtered(k, at);
+      w.on_answered(k, at);
+    }
+    const std::int64_t sent = 50 * kT;
+    w.on_sensor(50, sent);  // heard by the supervisor, never by the filter
+    std::int64_t at = -1;
+    for (std::int64_t now = sent; now <= sent + 200 * kT && at < 0; now += kT) {
+      if (resent && now > sent && (now - sent) % kResend == 0) w.on_sensor(50, now);
+      w.poll(now);
+      if (!w.plant_lost().empty() || !w.filter_lost().empty()) at = now;
+    }
+    ASSERT_GE(at, 0);
+    if (resent) {
+      EXPECT_TRUE(w.plant_lost().empty()) << w.plant_lost();
+      // Owed since the sample (50 ms), judged once re-sent (70): past 10 ms, confirmed a period later.
+      EXPECT_EQ(w.filter_lost().rfind("filter lost: no filtered state for 21.0 ms", 0), 0u)
+          << w.filter_lost();
+      EXPECT_EQ(at, sent + kResend + kT);
+    } else {
+      EXPECT_TRUE(w.filter_lost().empty()) << w.filter_lost();
+      EXPECT_EQ(w.plant_lost(), "plant lost: no sensor sample for 62.0 ms of wall time after sample 50");
+      EXPECT_EQ(at, sent + 3 * kResend + 2 * kT);
+    }
+  }
+}
+
+TEST(LoopWatchdog, ControlCaseALockstepPlantThatReSendsWhileTheControllerWaitsIsNotLost) {
+  LoopWatchdog w(with_resends(true));
+  w.on_sensor(0, 0);
+  w.on_filtered(0, 0);
+  // Waiting 1 s for the controller: the plant re-sends (the stall is not its fault).
+  for (std::int64_t now = 0; now <= 1000 * kMs; now += kT) {
+    if (now % kResend == 0) {
+      w.on_sensor(0, now);
+      w.on_filtered(0, now + kT / 2);
+    }
+    w.poll(now);
+    ASSERT_TRUE(w.plant_lost().empty()) << now;
+    ASSERT_TRUE(w.filter_lost().empty()) << now;
+  }
+  EXPECT_TRUE(w.plant_sent_after(1000 * kMs - 1));
+  // It stops re-sending: past three re-send intervals, confirmed a period later.
+  const std::int64_t last = 1000 * kMs;
+  EXPECT_EQ(first_verdict(w, last, last + 200 * kT, [&] { return !w.plant_lost().empty(); }),
+            last + 3 * kResend + 2 * kT);
+  EXPECT_FALSE(w.plant_sent_after(last));
+}
+
+TEST(LoopWatchdog, RealTimePlantKilledBetweenItsSendsIsLostNotTheFilter) {
+  // The filter's bound (10 T here, 18 by default) is shorter than the plant's
+  // (50 by default): a plant whose last sample reached only the supervisor
+  // must not be named "filter lost" first.
+  LoopWatchdogSettings s = settings(false);
+  s.plant_lost_ns = 50 * kT;
+  for (bool plant_alive : {false, true}) {
+    SCOPED_TRACE(plant_alive ? "control: the filter died" : "the plant died");
+    LoopWatchdog w(s);
+    std::int64_t now = 0;
+    for (std::uint64_t k = 0; k < 50; ++k, now += kT) {
+      w.on_sensor(k, now);
+      w.on_filtered(k, now);
+      w.on_answered(k, now);
+      w.poll(now);
+    }
+    w.on_sensor(50, now);  // never filtered
+    w.on_answered(50, now);
+    std::uint64_t k = 51;
+    std::int64_t at = -1;
+    for (const std::int64_t from = now; now <= from + 100 * kT && at < 0; now += kT) {
+      if (plant_alive) {
+        w.on_sensor(k, now);
+        w.on_answered(k++, now);
+      }
+      w.poll(now);
+      if (!w.plant_lost().empty() || !w.filter_lost().empty()) at = now;
+    }
+    ASSERT_GE(at, 0);
+    if (plant_alive) {
+      EXPECT_TRUE(w.plant_lost().empty());
+      EXPECT_EQ(w.filter_lost().rfind("filter lost", 0), 0u) << w.filter_lost();
+    } else {
+      EXPECT_TRUE(w.filter_lost().empty()) << w.filter_lost();
+      EXPECT_EQ(w.plant_lost().rfind("plant lost: no sensor sample", 0), 0u) << w.plant_lost();
+    }
+  }
+}
+
 TEST(LoopWatchdog, OffWithoutAPeriod) {
   LoopWatchdog w(LoopWatchdogSettings{false, 0, 0, 0, 0});
   w.on_sensor(0, 0);
@@ -158,7 +266,7 @@ TEST(LoopWatchdog, OffWithoutAPeriod) {
 // RigSupervisor with the watchdog on (period 1 ms, defaults of 10 periods).
 struct Rig : test::ScriptedRig {
   explicit Rig(bool lockstep)
-      : ScriptedRig(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000}) {}
+      : ScriptedRig(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 100000, 0, kResend}) {}
 };
 
 // The bound with the default config: real time 50 T; lockstep at least the
@@ -211,11 +319,15 @@ TEST(RigSupervisorLoopWatchdog, DeadFilterLatchesFilterLostNotMissingRequests) {
     Rig r(lockstep);
     r.run(0, 200);
     // The filter dies: sensor samples go on (real time: every period; lockstep:
-    // the pending one), no filtered state, so no request either.
+    // the pending one, re-sent), no filtered state, so no request either.
     const std::int64_t from = r.now;
     std::uint64_t k = 200;
     while (r.rig.mode() != Mode::kFault && r.now - from < 1000 * kMs) {
-      if (!lockstep || r.out.commands.back().stamp.seq + 1 == k) r.sensor(k++);
+      if (!lockstep || r.out.commands.back().stamp.seq + 1 == k) {
+        r.sensor(k++);
+      } else if ((r.now - from) % kResend == 0) {
+        r.sensor(k - 1, true);
+      }
       r.rig.poll(r.now + kT / 2);
       r.now += kT;
     }
@@ -256,7 +368,6 @@ TEST(RigSupervisorLoopWatchdog, ALockstepPlantPausedByTheHostForAHundredMsIsNotL
 // the filter is the one lost. Control: a live filter that answers every
 // re-send while the controller is silent leaves the stall to the controller.
 TEST(RigSupervisorLoopWatchdog, LockstepFilterThatAnswersNoReSendIsLostNotTheController) {
-  constexpr std::int64_t kResend = 20 * kMs;  // RigTiming.lockstep_resend_s
   for (bool filter_alive : {false, true}) {
     SCOPED_TRACE(filter_alive ? "filter alive, controller silent" : "filter killed");
     Rig r(true);
@@ -285,11 +396,33 @@ TEST(RigSupervisorLoopWatchdog, LockstepFilterThatAnswersNoReSendIsLostNotTheCon
   }
 }
 
+// The CI failure end to end (plant_restart_integration_test.cpp over UDP):
+// a lockstep plant killed right after sending sample 200, which reached the
+// supervisor only, or the supervisor and the filter but not the controller.
+// Nothing re-sends it, so the plant is lost, not the filter or a stalled
+// controller; the controls above (re-sends go on) name those.
+TEST(RigSupervisorLoopWatchdog, LockstepPlantKilledWithItsSampleHalfDeliveredIsThePlantLost) {
+  for (bool filtered : {false, true}) {
+    SCOPED_TRACE(filtered ? "the filter answered the supervisor" : "the filter never got it");
+    Rig r(true);
+    r.run(0, 200);
+    r.sensor(200);
+    if (filtered) r.rig.on_filtered(200, r.now);
+    const std::int64_t took = r.until_fault(1000 * kMs);
+    ASSERT_GE(took, 0) << "no fault";
+    const std::string reason = r.rig.fault_reason();
+    EXPECT_EQ(reason.rfind("plant lost: no sensor sample for", 0), 0u) << reason;
+    EXPECT_NE(reason.find("after sample 200"), std::string::npos) << reason;
+    EXPECT_GE(took, lost_bound(true));
+    EXPECT_LE(took, lost_bound(true) + 3 * kT);
+  }
+}
+
 TEST(RigSupervisorLoopWatchdog, ControlCaseAHealthyLoopThatEndsIsNeverLost) {
   for (bool lockstep : {true, false}) {
     SCOPED_TRACE(lockstep ? "lockstep" : "real time");
     // A run of 300 samples.
-    test::ScriptedRig r(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300});
+    test::ScriptedRig r(RigTimingSettings{lockstep, 500 * kMs, 0.1, kT, 300, 0, kResend});
     r.run(0, 300);
     for (int i = 0; i < 1000; ++i, r.now += kT) r.rig.poll(r.now);  // the run ended: nothing is owed
     EXPECT_EQ(r.rig.mode(), Mode::kRunning) << r.rig.fault_reason();
