@@ -1,10 +1,10 @@
 #include "bench/services/proc_stats.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,7 +14,7 @@ namespace {
 
 // The value of "Key:\t123 kB"-style lines of a /proc status file.
 std::uint64_t status_field(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
+  std::istringstream in(proc_text(path));
   std::string line;
   while (std::getline(in, line)) {
     if (line.rfind(key, 0) == 0) return std::stoull(line.substr(key.size()));
@@ -24,15 +24,27 @@ std::uint64_t status_field(const std::string& path, const std::string& key) {
 
 }  // namespace
 
+// Not an ifstream: a read of an exiting process's file fails with ESRCH,
+// which libstdc++'s filebuf throws from underflow (it ended a rig_bench
+// series once: "basic_filebuf::underflow error reading the file: No such process").
+std::string proc_text(const std::string& path) {
+  std::string text;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return text;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  return text;
+}
+
 ProcStats read_proc(pid_t pid) {
   ProcStats p;
   const std::string dir = "/proc/" + std::to_string(pid);
   p.peak_rss_kb = static_cast<long>(status_field(dir + "/status", "VmHWM:"));
-  std::ifstream stat(dir + "/stat");
-  const std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-  const auto close = text.rfind(')');
-  if (close == std::string::npos) return p;
-  std::istringstream rest(text.substr(close + 2));
+  const std::string text = proc_text(dir + "/stat");
+  const auto name_end = text.rfind(')');
+  if (name_end == std::string::npos || name_end + 2 > text.size()) return p;
+  std::istringstream rest(text.substr(name_end + 2));
   std::vector<std::string> f;
   std::string tok;
   while (rest >> tok) f.push_back(tok);
@@ -42,9 +54,11 @@ ProcStats read_proc(pid_t pid) {
     p.cpu_s = (std::stod(f[11]) + std::stod(f[12])) / ticks;
   }
   std::error_code gone;
-  for (const auto& task : std::filesystem::directory_iterator(dir + "/task", gone)) {
-    const std::string status = task.path().string() + "/status";
-    const auto tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+  // increment(error_code): the range-for's ++ throws when the process exits meanwhile.
+  for (std::filesystem::directory_iterator task(dir + "/task", gone), end; !gone && task != end;
+       task.increment(gone)) {
+    const std::string status = task->path().string() + "/status";
+    const auto tid = static_cast<pid_t>(std::stol(task->path().filename().string()));
     p.thread_switches[tid] = status_field(status, "voluntary_ctxt_switches:") +
                              status_field(status, "nonvoluntary_ctxt_switches:");
   }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 
 namespace ehs::bench {
 
@@ -25,6 +26,10 @@ struct ProcStats {
 
 // Zeros when the process is gone.
 ProcStats read_proc(pid_t pid);
+
+// The whole text of a /proc file; empty when it cannot be opened or read
+// (the process exited meanwhile: ESRCH), never an exception.
+std::string proc_text(const std::string& path);
 
 // Time this VM's CPUs were ready but the hypervisor ran something else
 // (/proc/stat "steal", summed over CPUs), s. The rig's figures move with it:

@@ -1,3 +1,10 @@
+if(TARGET ehs_bench_proc)
+  ehs_add_test(bench_proc_stats_test
+    SOURCES proc_stats_test.cpp
+    LIBS ehs_bench_proc
+    LABELS unit)
+endif()
+
 # rig_bench and the floor through their command line (multi-process, short).
 if(TARGET rig_bench)
   add_test(NAME rig_bench_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/rig_bench_cli_test.sh
