@@ -45,6 +45,7 @@ target_link_libraries(ehs_rig_nodes PUBLIC ehs_rig_base ehs_plant_sim ehs_contro
 add_library(ehs_rig_dds STATIC
   pubsub/dds_participant.cpp
   pubsub/locator_preference.cpp
+  pubsub/loop_timing_qos.cpp
   pubsub/qos_mismatch.cpp
   pubsub/security_settings.cpp
   app/cut_off.cpp

@@ -97,7 +97,7 @@ int run_recorder(const ServiceOptions& o, const ServiceConfig& c, const Recorder
           node.on_sample(index, static_cast<std::uint64_t>(receive_ns),
                          recording::own_publish_time_ns(m), wire_bytes(m));
         },
-        ev));
+        ev, ReaderTiming::kObserved));
   };
   add(static_cast<msg::SensorSample*>(nullptr), TopicKind::kLoop);
   add(static_cast<msg::FilteredState*>(nullptr), TopicKind::kLoop);

@@ -141,18 +141,7 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
     throw DdsError(std::string("the QoS profile file has no data_writer profile ") +
                    writer_profile(kind));
   }
-  if (is_loop(kind)) {
-    // The kind stays the profile's (see kLoopRequest); the numbers are the rig config's.
-    const config::RigTiming& t = rig_.timing();
-    if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
-    if (loop_liveliness_applies(rig_)) {
-      q.liveliness().lease_duration = seconds(t.liveliness_lease_s());
-      q.liveliness().announcement_period = seconds(t.liveliness_announcement_s());
-    } else {
-      q.liveliness().lease_duration = eprosima::fastrtps::c_TimeInfinite;
-      q.liveliness().announcement_period = eprosima::fastrtps::c_TimeInfinite;
-    }
-  }
+  if (is_loop(kind)) offer_loop_timing(q, rig_);
   // Data-sharing only on the loop topics, and only with transport
   // DATA_SHARING (ehs_rig.proto says why not by default). A state-topic reader (ehs-rig,
   // the recorder) read a stopping service's final report from the writer's
@@ -168,20 +157,14 @@ dds::DataWriterQos DdsParticipant::writer_qos(TopicKind kind) const {
   return q;
 }
 
-dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind) const {
+dds::DataReaderQos DdsParticipant::reader_qos(TopicKind kind, ReaderTiming timing) const {
   dds::DataReaderQos q;
   if (subscriber_->get_datareader_qos_from_profile(reader_profile(kind), q) !=
       ReturnCode_t::RETCODE_OK) {
     throw DdsError(std::string("the QoS profile file has no data_reader profile ") +
                    reader_profile(kind));
   }
-  if (is_loop(kind)) {
-    const config::RigTiming& t = rig_.timing();
-    if (loop_deadline_applies(rig_)) q.deadline().period = seconds(t.deadline_s());
-    q.liveliness().lease_duration = loop_liveliness_applies(rig_)
-                                        ? seconds(t.liveliness_lease_s())
-                                        : eprosima::fastrtps::c_TimeInfinite;
-  }
+  if (is_loop(kind)) request_loop_timing(q, rig_, timing);
   if (!data_sharing_allowed(kind)) q.data_sharing().off();
   if (shared_memory_preferred()) q.endpoint().external_unicast_locators = prefer_shared_memory();
   return q;

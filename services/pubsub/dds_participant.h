@@ -33,6 +33,7 @@
 
 #include "idl/ehs_rig.pb.h"
 #include "services/pubsub/endpoint_matches.h"
+#include "services/pubsub/loop_timing_qos.h"
 #include "services/pubsub/participant_names.h"
 #include "services/pubsub/publisher.h"
 #include "services/pubsub/qos_mismatch.h"
@@ -76,13 +77,17 @@ class DdsParticipant {
   // writers): the service's own loop calls it, so a hung loop is a dead writer.
   void assert_liveliness();
 
+  // timing: an observer of a loop topic (the recorder) requests no deadline
+  // or liveliness lease (loop_timing_qos.h).
   template <class T>
   std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
-                                          SampleHandler<T> handler, ReaderEvents events = {});
+                                          SampleHandler<T> handler, ReaderEvents events = {},
+                                          ReaderTiming timing = ReaderTiming::kJudged);
   // The same, each sample with its writer's identity (GUID, participant name).
   template <class T>
   std::unique_ptr<Subscription> subscribe_from(const std::string& topic, TopicKind kind,
-                                               SourcedHandler<T> handler, ReaderEvents events = {});
+                                               SourcedHandler<T> handler, ReaderEvents events = {},
+                                               ReaderTiming timing = ReaderTiming::kJudged);
 
   // What Fast DDS refused to match for incompatible QoS (each event is also
   // logged on stderr by topic and policy name).
@@ -107,7 +112,7 @@ class DdsParticipant {
   eprosima::fastdds::dds::Topic* topic(const std::string& name,
                                        eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind) const;
-  eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind) const;
+  eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind, ReaderTiming timing) const;
   // Data-sharing (zero-copy shared segments) on this kind of topic: loop
   // topics over shared memory whose payloads need no crypto plugin.
   bool data_sharing_allowed(TopicKind kind) const;
@@ -273,23 +278,24 @@ std::unique_ptr<Publisher<T>> DdsParticipant::publisher(const std::string& name,
 template <class T>
 std::unique_ptr<Subscription> DdsParticipant::subscribe(const std::string& name, TopicKind kind,
                                                         SampleHandler<T> handler,
-                                                        ReaderEvents events) {
+                                                        ReaderEvents events, ReaderTiming timing) {
   return subscribe_from<T>(
       name, kind,
       [h = std::move(handler)](const T& sample, const SampleOrigin&, std::int64_t now) {
         h(sample, now);
       },
-      std::move(events));
+      std::move(events), timing);
 }
 
 template <class T>
 std::unique_ptr<Subscription> DdsParticipant::subscribe_from(const std::string& name,
                                                              TopicKind kind,
                                                              SourcedHandler<T> handler,
-                                                             ReaderEvents events) {
+                                                             ReaderEvents events,
+                                                             ReaderTiming timing) {
   using PubSub = typename TopicType<T>::PubSub;
   eprosima::fastdds::dds::Topic* t = topic(name, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-  return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind), std::move(handler),
+  return std::make_unique<Reader<T>>(subscriber_, t, reader_qos(kind, timing), std::move(handler),
                                      std::move(events), &mismatches_, &matches_, name_,
                                      &names_);
 }

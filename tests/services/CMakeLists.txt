@@ -96,6 +96,12 @@ gtest_discover_tests(services_realtime_test DISCOVERY_TIMEOUT 60
 target_compile_definitions(services_realtime_test PRIVATE ${EHS_RIG_TEST_DEFS})
 add_dependencies(services_realtime_test ehs-rig ehs-sim)
 
+# The loop topics' timing QoS per reader role (no participant needed).
+ehs_add_test(services_loop_timing_qos_test
+  SOURCES loop_timing_qos_test.cpp
+  LIBS ehs_rig_dds
+  LABELS unit)
+
 # ehs-recorder (docs/recording.md). The loop logic without DDS and the wire
 # bytes (PubSubType::serialize = recording/cdr_codec.h); then the real
 # recorder on the rig. Domains 210-214: the brief asked for
