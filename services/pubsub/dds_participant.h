@@ -77,8 +77,7 @@ class DdsParticipant {
   // writers): the service's own loop calls it, so a hung loop is a dead writer.
   void assert_liveliness();
 
-  // timing: an observer of a loop topic (the recorder) requests no deadline
-  // or liveliness lease (loop_timing_qos.h).
+  // timing: kObserved for a reader that judges no loop timing (loop_timing_qos.h).
   template <class T>
   std::unique_ptr<Subscription> subscribe(const std::string& topic, TopicKind kind,
                                           SampleHandler<T> handler, ReaderEvents events = {},
@@ -113,12 +112,10 @@ class DdsParticipant {
                                        eprosima::fastdds::dds::TypeSupport type);
   eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind) const;
   eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind, ReaderTiming timing) const;
-  // Data-sharing (zero-copy shared segments) on this kind of topic: loop
-  // topics over shared memory whose payloads need no crypto plugin.
+  // Data-sharing on this kind of topic: transport DATA_SHARING, loop topics, no payload crypto.
   bool data_sharing_allowed(TopicKind kind) const;
-  // Shared memory and UDP both on (transport SHARED_MEMORY): endpoints send
-  // to a remote endpoint's shared-memory locator alone when it has one
-  // (locator_preference.h), never to both.
+  // Shared memory and UDP both on: endpoints send to a remote endpoint's
+  // shared-memory locator alone when it has one (locator_preference.h).
   bool shared_memory_preferred() const;
 
   config::RigConfig rig_;
