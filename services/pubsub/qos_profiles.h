@@ -21,10 +21,12 @@ enum class TopicKind {
 
 inline constexpr const char* kParticipantProfile = "ehs_participant";
 
-// Whether the loop topics offer and request the DDS deadline: always in real
-// time, in lockstep only if asked (RigTiming.lockstep_deadline says why).
+// Whether the loop topics offer and request the DDS deadline: in real time
+// unless switched off (RigTiming.realtime_deadline), in lockstep only if
+// asked (RigTiming.lockstep_deadline says why).
 inline bool loop_deadline_applies(const config::RigConfig& rig) {
-  return rig.clock() == config::RigConfig::REAL_TIME || rig.timing().lockstep_deadline();
+  return rig.clock() == config::RigConfig::REAL_TIME ? rig.timing().realtime_deadline()
+                                                      : rig.timing().lockstep_deadline();
 }
 
 // Whether the loop topics offer and request a finite liveliness lease: always

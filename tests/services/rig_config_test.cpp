@@ -124,7 +124,11 @@ TEST(RigConfig, DdsDeadlineIsARealTimeContract) {
   EXPECT_TRUE(loop_deadline_applies(rig));
   rig.mutable_timing()->set_lockstep_deadline(false);
   rig.set_clock(config::RigConfig::REAL_TIME);
-  EXPECT_TRUE(loop_deadline_applies(rig));
+  EXPECT_TRUE(loop_deadline_applies(rig)) << "real time has it by default";
+  rig.mutable_timing()->set_realtime_deadline(false);
+  EXPECT_FALSE(loop_deadline_applies(rig)) << "switched off: the own watchdog alone counts";
+  rig.mutable_timing()->set_lockstep_deadline(true);
+  EXPECT_FALSE(loop_deadline_applies(rig)) << "lockstep_deadline is lockstep's";
 }
 
 TEST(RigConfig, DdsLivelinessLeaseIsARealTimeContract) {
