@@ -315,6 +315,33 @@ TEST(RigIntegration, LockstepWithTheDdsDeadlineGivesTheSameRun) {
   EXPECT_TRUE(ts::read_text(dir + "/rig.csv") == ts::read_text(dir + "/sim.csv"));
 }
 
+// Real time without the DDS deadline (RigTiming.realtime_deadline: false):
+// every endpoint drops it, so the loop still matches, the run goes on to its
+// end, and no hop counts a DDS deadline miss (the own watchdog still counts).
+TEST(RigIntegration, RealTimeWithoutTheDdsDeadlineRunsAndCountsNoDdsMiss) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  config::Scenario scen = config::load_scenario("condition1_nominal.pbtxt");
+  scen.set_duration_s(2.0);
+  // A loaded host's late requests and pauses are not this test's subject.
+  ts::never_escalate_misses(scen);
+  ts::set_lost_periods(scen, 1000);
+  const std::string scenario = ts::write_scenario(dir, scen);
+  ts::write_text(dir + "/rig.pbtxt", "clock: REAL_TIME\ntiming { realtime_deadline: false }\n");
+  const ts::Output rig = ts::run({ts::bin("ehs-rig"), "run", scenario, "--rig", dir + "/rig.pbtxt",
+                                  "--domain", "168"},
+                                 dir + "/rig.log");
+  ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  std::istringstream lines(rig.text);
+  int hops = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(" received, ") == std::string::npos) continue;
+    ++hops;
+    EXPECT_NE(line.find("DDS deadline misses 0,"), std::string::npos) << line;
+  }
+  EXPECT_EQ(hops, 5) << rig.text;  // the five loop inputs' reports
+}
+
 // Lockstep over UDP with a discovery server started by the launcher, on a
 // port of its own: the same numbers as ehs-sim.
 TEST(RigIntegration, DiscoveryServerModeGivesTheSameRun) {
