@@ -23,11 +23,15 @@ check "context switches per step for both" "[ \$(grep -c 'context switches per s
 check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp/out' && grep -Eq '^ +med +[0-9]' '$tmp/out'"
 check "each floor process is listed" "[ \$(grep -A8 '^floor, pair 1:' '$tmp/out' | grep -cE '^  ehs-(plant|filter|controller|supervisor) ') -eq 4 ]"
 
-"$bench" --mode lockstep --seconds 1 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
+# 4 s, not 1: the discovery time is ehs-rig's own reader hearing all four
+# services ACTIVE, and its secure handshakes with them run beside the loop's:
+# 1 s runs (0.4 s of stepping) ended without the "all four services active"
+# line for the sign rig in three CI runs.
+"$bench" --mode lockstep --seconds 4 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
 cat "$tmp/sec"
 check "--secure sign --vs-insecure 1 exits 0" "[ $rc -eq 0 ]"
-check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 1:' '$tmp/sec' | grep -q 'stepped 1000 samples'"
-check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 1000 samples'"
+check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 1:' '$tmp/sec' | grep -q 'stepped 4000 samples'"
+check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 4000 samples'"
 check "both rigs' discovery times" "[ \$(grep -cE 'all four services active [0-9]+[.][0-9]+ s after ehs-rig started' '$tmp/sec') -eq 2 ]"
 check "the secure pair table" "grep -q 'sec/insec' '$tmp/sec' && grep -Eq '^ +med +[0-9]' '$tmp/sec'"
 "$bench" --mode lockstep --seconds 1 --secure none --vs-floor 1 --domain $domain --keep "$tmp/keep" >"$tmp/sfloor" 2>&1; rc=$?
