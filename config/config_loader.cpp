@@ -89,11 +89,32 @@ struct Validator {
           }
           continue;
         }
-        if (f->cpp_type() != pb::FieldDescriptor::CPPTYPE_DOUBLE) continue;
+        // (min)/(max) bound doubles and integers alike (a uint32 count's range
+        // was once declared and never checked).
+        const bool rep = f->is_repeated();
+        double v = 0.0;
+        switch (f->cpp_type()) {
+          case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+            v = rep ? r->GetRepeatedDouble(msg, f, k) : r->GetDouble(msg, f);
+            break;
+          case pb::FieldDescriptor::CPPTYPE_UINT32:
+            v = rep ? r->GetRepeatedUInt32(msg, f, k) : r->GetUInt32(msg, f);
+            break;
+          case pb::FieldDescriptor::CPPTYPE_INT32:
+            v = rep ? r->GetRepeatedInt32(msg, f, k) : r->GetInt32(msg, f);
+            break;
+          case pb::FieldDescriptor::CPPTYPE_UINT64:
+            v = static_cast<double>(rep ? r->GetRepeatedUInt64(msg, f, k) : r->GetUInt64(msg, f));
+            break;
+          case pb::FieldDescriptor::CPPTYPE_INT64:
+            v = static_cast<double>(rep ? r->GetRepeatedInt64(msg, f, k) : r->GetInt64(msg, f));
+            break;
+          default:
+            continue;
+        }
         // A field without a default that is not written means "not given"
         // (ControllerConfig.current_limit_ma: follow the supervisor's).
-        if (!f->is_repeated() && !f->has_default_value() && !r->HasField(msg, f)) continue;
-        const double v = f->is_repeated() ? r->GetRepeatedDouble(msg, f, k) : r->GetDouble(msg, f);
+        if (!rep && !f->has_default_value() && !r->HasField(msg, f)) continue;
         const int line = line_of(tree, f, k);
         if (!std::isfinite(v)) {
           throw ConfigError(origin, line, indexed, "value " + format_value(v) + " is not finite");

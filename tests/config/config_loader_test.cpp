@@ -53,6 +53,17 @@ TEST(ConfigLoader, AboveMaximumAndRepeatedFields) {
   EXPECT_NE(e.find("above the maximum"), std::string::npos) << e;
 }
 
+// An integer's declared range is checked like a double's (the ranges of
+// uint32 fields were declared and silently ignored before).
+TEST(ConfigLoader, IntegerFieldsHaveTheirRangeChecked) {
+  const std::string e =
+      error_of("supervisor {\n loop_watchdog {\n  plant_lost_resends: 1\n }\n}\n");
+  EXPECT_NE(e.find("test.pbtxt:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("supervisor.loop_watchdog.plant_lost_resends"), std::string::npos) << e;
+  EXPECT_NE(e.find("value 1 is below the minimum 2"), std::string::npos) << e;
+  EXPECT_EQ(error_of("supervisor { loop_watchdog { plant_lost_resends: 2 } }"), "");
+}
+
 TEST(ConfigLoader, UnknownFieldAndSyntaxErrorsNamePosition) {
   std::string e = error_of("plant {\n  mass: 3\n}\n");
   EXPECT_NE(e.find("test.pbtxt:2"), std::string::npos) << e;
