@@ -115,45 +115,6 @@ struct Checker {
     }
   }
 
-  // (min)/(max) of integer fields, which config::load_file leaves alone.
-  void integer_ranges(const pb::Message& msg, const std::string& prefix,
-                      std::initializer_list<const char*> path_hint) const {
-    const pb::Descriptor* d = msg.GetDescriptor();
-    const pb::Reflection* r = msg.GetReflection();
-    for (int i = 0; i < d->field_count(); ++i) {
-      const pb::FieldDescriptor* f = d->field(i);
-      const std::string name = prefix.empty() ? f->name() : prefix + "." + f->name();
-      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE && !f->is_repeated()) {
-        nested(r->GetMessage(msg, f), name, f->name());
-        continue;
-      }
-      double v = 0;
-      if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_UINT32 && !f->is_repeated()) {
-        v = r->GetUInt32(msg, f);
-      } else {
-        continue;
-      }
-      const auto& o = f->options();
-      const int at = line(path_hint, f->name().c_str());
-      if (o.HasExtension(config::min) && v < o.GetExtension(config::min)) {
-        throw config::ConfigError(origin, at, name,
-                                  "value " + fmt(v) + " is below the minimum " +
-                                      fmt(o.GetExtension(config::min)));
-      }
-      if (o.HasExtension(config::max) && v > o.GetExtension(config::max)) {
-        throw config::ConfigError(origin, at, name,
-                                  "value " + fmt(v) + " is above the maximum " +
-                                      fmt(o.GetExtension(config::max)));
-      }
-    }
-  }
-
-  // RigConfig nests one level only (discovery, timing).
-  void nested(const pb::Message& msg, const std::string& name, const std::string& field) const {
-    if (field == "discovery") integer_ranges(msg, name, {"discovery"});
-    if (field == "timing") integer_ranges(msg, name, {"timing"});
-  }
-
   void cross_fields(const config::RigConfig& rig) const {
     const config::RigTiming& t = rig.timing();
     if (t.too_late_threshold_s() < t.late_threshold_s()) {
@@ -205,7 +166,6 @@ config::RigConfig load_rig_config(const std::string& path) {
   config::load_file(resolved, &rig);
   const Locations where(resolved);
   Checker c{resolved, &where};
-  c.integer_ranges(rig, "", {});
   c.cross_fields(rig);
   c.cpu_affinity(rig);
   return rig;
@@ -214,7 +174,6 @@ config::RigConfig load_rig_config(const std::string& path) {
 void validate_rig_config(const config::RigConfig& rig, const std::string& origin) {
   config::validate(rig, origin);
   Checker c{origin, nullptr};
-  c.integer_ranges(rig, "", {});
   c.cross_fields(rig);
   c.cpu_affinity(rig);
 }
