@@ -75,6 +75,7 @@ add_library(ehs_rig_launcher STATIC
   launcher/rig_processes.cpp
   launcher/handshake_retry.cpp
   launcher/rig_runner.cpp
+  launcher/rig_startup.cpp
   launcher/run_guardian.cpp
   launcher/run_records.cpp
   launcher/secure_rig.cpp

@@ -7,7 +7,10 @@
 #
 # Run it alone on its domain (or in a private network namespace): another rig
 # on the same domain would be heard. Prints one line per failed or restarted
-# run and a summary "failed F, restarted R of N".
+# run, and per run whose ehs-rig never said it heard all four services
+# active (its own handshake with one never finished: that service's reports
+# are missing from the result), and a summary "failed F, restarted R,
+# unheard U of N".
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${EHS_BUILD_DIR:-$root/build}"
@@ -20,7 +23,7 @@ case "$protection" in none|sign|encrypt) ;; *) echo "protection must be none, si
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 sed 's/^duration_s: .*/duration_s: 0.5/' "$root/configs/condition1_nominal.pbtxt" > "$work/scenario.pbtxt"
-failed=0 restarted=0
+failed=0 restarted=0 unheard=0
 for i in $(seq 1 "$n"); do
   out="$work/run$i.txt"
   if ! timeout 120 "$build/services/ehs-rig" run "$work/scenario.pbtxt" --rig "$rig" \
@@ -32,5 +35,9 @@ for i in $(seq 1 "$n"); do
     restarted=$((restarted + 1))
     echo "run $i restarted: $(grep -m1 'DDS-Security handshake with' "$out" | sed 's/^ *//')"
   fi
+  if ! grep -q "all four services active" "$out"; then
+    unheard=$((unheard + 1))
+    echo "run $i: ehs-rig never heard all four services active"
+  fi
 done
-echo "failed $failed, restarted $restarted of $n"
+echo "failed $failed, restarted $restarted, unheard $unheard of $n"

@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <thread>
 
@@ -19,16 +18,14 @@
 #include "services/launcher/handshake_retry.h"
 #include "services/launcher/launcher_reports.h"
 #include "services/launcher/rig_processes.h"
+#include "services/launcher/rig_startup.h"
 #include "services/launcher/run_records.h"
 #include "services/pubsub/dds_participant.h"
-#include "services/recorder/recorder_status.h"
 #include "services/topics/topic_names.h"
 
 namespace ehs::services {
 namespace {
 
-constexpr std::chrono::milliseconds kMonitorPoll{5};
-constexpr std::chrono::milliseconds kStopGrace{5000};
 // The recorder closes its file and tears down one reader per rig topic; give it
 // longer, and if it still hangs, kill it and keep the run: its file reads back
 // to its last complete record (docs/recording.md), so the run's result stands.
@@ -38,8 +35,6 @@ constexpr std::chrono::milliseconds kRecorderStopGrace{15000};
 constexpr std::chrono::milliseconds kFinalReportWait{300};
 constexpr double kTimeoutMarginS = 30.0;
 constexpr const char* kRecorder = topics::kServiceRecorder;
-constexpr const char* kLoopServices[] = {topics::kServicePlant, topics::kServiceFilter,
-                                         topics::kServiceController, topics::kServiceSupervisor};
 
 // The files of one run in its folder.
 struct RunFiles {
@@ -81,40 +76,15 @@ std::vector<std::string> service_argv(const RigRunRequest& req, const RunFiles& 
   return a;
 }
 
-// Waits until ready(): a process that ends first, or the start-up timeout,
-// stops the run with a RigFailure naming it.
-void await(const RigRunRequest& req, RigProcesses& procs, const std::function<bool()>& ready,
-           const std::string& not_ready) {
-  const auto ready_by = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(req.rig.timing().startup_timeout_s());
-  while (!ready()) {
-    std::string why;
-    if (ChildProcess* c = procs.first_ended()) {
-      why = c->name() + " " + c->describe() + " before the run started" + procs.log_tail(c->name());
-      if (handshake_stalled(*c)) {
-        procs.stop_all(kStopGrace);
-        throw HandshakeStalled(why);
-      }
-    } else if (std::chrono::steady_clock::now() > ready_by) {
-      why = not_ready + procs.log_tail(kRecorder);
-    } else {
-      std::this_thread::sleep_for(kMonitorPoll);
-      continue;
-    }
-    procs.stop_all(kStopGrace);
-    throw RigFailure(why);
-  }
-}
-
 // The recorder first: its readers must exist before the first sample.
 void start_recorder(const RigRunRequest& req, const RunFiles& f, RigProcesses& procs,
-                    const LauncherReports& reports) {
+                    const LauncherReports& reports, RigStartup& startup) {
   std::vector<std::string> extra = {"--out", req.record_file, "--controller", req.law};
   if (!req.record_label.empty()) extra.insert(extra.end(), {"--label", req.record_label});
   // The scenario file has the gains applied; --gains would apply them again.
   procs.start(kRecorder, service_argv(req, f, kRecorder, extra));
-  await(req, procs, [&] { return reports.active(kRecorder); },
-        std::string(kRecorder) + " did not become active before the run started");
+  startup.await([&] { return reports.active(kRecorder); },
+                std::string(kRecorder) + " did not become active before the run started");
 }
 
 void start_loop_services(const RigRunRequest& req, const RunFiles& f, RigProcesses& procs) {
@@ -123,19 +93,6 @@ void start_loop_services(const RigRunRequest& req, const RunFiles& f, RigProcess
               service_argv(req, f, topics::kServiceController,
                            {"--controller", req.law, "--trace-out", f.controller_record}));
   procs.start(topics::kServiceFilter, service_argv(req, f, topics::kServiceFilter, {}));
-}
-
-// The recorder must hear the filter, controller and supervisor before the
-// first sample: loop topics are volatile, a late match loses samples.
-void await_recorder_matched(const RigRunRequest& req, RigProcesses& procs,
-                            const LauncherReports& reports) {
-  await(req, procs,
-        [&] {
-          return recorder::matched_from_detail(reports.detail(kRecorder)) >=
-                 recorder::kLoopTopics - 1;
-        },
-        std::string(kRecorder) + " did not match the loop writers within " +
-            std::to_string(req.rig.timing().startup_timeout_s()) + " s");
 }
 
 // Let the survivors react first (the supervisor's safe state, the plant's
@@ -149,34 +106,15 @@ void await_recorder_matched(const RigRunRequest& req, RigProcesses& procs,
   throw RigFailure(text);
 }
 
-// "all four services active after X s": from ehs-rig's start until the last loop
-// service was first heard ACTIVE (discovery, secure and start-up handshakes;
-// rig_bench reads it, docs/benchmarks.md). True once said.
-bool announce_all_active(const RigRunRequest& req, RigProcesses& procs,
-                         const LauncherReports& reports,
-                         std::chrono::steady_clock::time_point t_start) {
-  std::chrono::steady_clock::time_point last = t_start;
-  for (const char* s : kLoopServices) {
-    const auto at = reports.first_active(s);
-    if (!at) return false;
-    last = std::max(last, *at);
-  }
-  char after[32];
-  std::snprintf(after, sizeof after, "%.2f", std::chrono::duration<double>(last - t_start).count());
-  procs.say(std::string("all four services active after ") + after + " s; running " +
-            req.scenario.name() + " with " + req.law);
-  return true;
-}
-
 // Until the plant ends the scenario: any other process that ends, or the
-// run's time limit, is a failure. True when "all four services active" was said.
-bool run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const LauncherReports& reports,
-                    ChildProcess& plant, std::chrono::steady_clock::time_point t_start) {
+// run's time limit, is a failure.
+void run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const LauncherReports& reports,
+                    RigStartup& startup, ChildProcess& plant,
+                    std::chrono::steady_clock::time_point t_start) {
   const double timeout_s = req.timeout_s > 0 ? req.timeout_s
                                              : req.rig.timing().startup_timeout_s() +
                                                    2 * req.scenario.duration_s() + kTimeoutMarginS;
   const auto deadline = t_start + std::chrono::duration<double>(timeout_s);
-  bool all_active = false;
   while (!plant.poll()) {
     if (ChildProcess* c = procs.first_ended(&plant); c != nullptr && handshake_stalled(*c)) {
       const std::string why = c->name() + " " + c->describe() + procs.log_tail(c->name());
@@ -189,7 +127,7 @@ bool run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
                " before the scenario completed",
            *c);
     }
-    if (!all_active) all_active = announce_all_active(req, procs, reports, t_start);
+    startup.watch_until_all_active();
     if (std::chrono::steady_clock::now() > deadline) {
       fail(req, procs, reports, "the run did not finish within " + std::to_string(timeout_s) + " s",
            plant);
@@ -207,7 +145,6 @@ bool run_to_the_end(const RigRunRequest& req, RigProcesses& procs, const Launche
              plant.describe(),
          plant);
   }
-  return all_active;
 }
 
 // The scenario is complete: the others stop cleanly (SIGTERM: safe state,
@@ -264,17 +201,19 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
     procs.start(kDiscoveryServer, {kDiscoveryServer, "-i", "0", "-l", disc.server_address(), "-p",
                                    std::to_string(disc.server_port())});
   }
+  RigStartup startup(req, procs, reports, dds, t_start);
   const bool recording = !req.record_file.empty();
-  if (recording) start_recorder(req, files, procs, reports);
+  if (recording) start_recorder(req, files, procs, reports, startup);
   start_loop_services(req, files, procs);
-  if (recording) await_recorder_matched(req, procs, reports);
+  if (recording) startup.await_recorder_matched();
+  startup.await_loop_services_active();
   ChildProcess& plant = procs.start(
       topics::kServicePlant,
       service_argv(req, files, topics::kServicePlant, {"--trace-out", files.plant_record}));
-  const bool announced = run_to_the_end(req, procs, reports, plant, t_start);
+  run_to_the_end(req, procs, reports, startup, plant, t_start);
   stop_services(procs, plant);
-  // A run shorter than ehs-rig's own discovery: the reports came late.
-  if (!announced) announce_all_active(req, procs, reports, t_start);
+  // A run shorter than ehs-rig's own discovery of the plant: its report came late.
+  startup.announce_if_all_active();
   return collect_result(req, files, reports, t_start);
 }
 

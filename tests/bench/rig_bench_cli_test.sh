@@ -24,9 +24,9 @@ check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp
 check "each floor process is listed" "[ \$(grep -A8 '^floor, pair 1:' '$tmp/out' | grep -cE '^  ehs-(plant|filter|controller|supervisor) ') -eq 4 ]"
 
 # 4 s, not 1: the discovery time is ehs-rig's own reader hearing all four
-# services ACTIVE, and its secure handshakes with them run beside the loop's:
-# 1 s runs (0.4 s of stepping) ended without the "all four services active"
-# line for the sign rig in three CI runs.
+# services ACTIVE; a stalled handshake of ehs-rig's with the plant starts the
+# rig again only security.handshake_timeout_s (3 s) after discovery
+# (services/launcher/rig_startup.h), and a shorter run ends before that.
 "$bench" --mode lockstep --seconds 4 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
 cat "$tmp/sec"
 check "--secure sign --vs-insecure 1 exits 0" "[ $rc -eq 0 ]"
