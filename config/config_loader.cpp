@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <utility>
@@ -234,10 +235,17 @@ bool only_space_after(const std::string& text, int line, int column) {
 }
 
 std::string read_file(const std::string& path) {
+  // A directory opens as an empty stream: it would load as every default
+  // (seen: a compose volume whose host file was missing became a directory).
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(path, 0, "", "is a directory, not a configuration file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path, 0, "", "cannot open the file");
   std::ostringstream ss;
   ss << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, 0, "", "cannot read the file");
   return ss.str();
 }
 
@@ -335,14 +343,13 @@ std::string gains_preset_file(const std::string& preset) {
 }
 
 std::string resolve_config_path(const std::string& name) {
-  std::ifstream direct(name);
-  if (direct) return name;
+  std::error_code ec;
+  if (std::filesystem::exists(name, ec)) return name;  // a directory too: read_file names it
   const char* env = std::getenv("EHS_CONFIG_DIR");
   for (const std::string& dir : {std::string(env ? env : ""), std::string(EHS_CONFIG_DIR)}) {
     if (dir.empty()) continue;
     const std::string candidate = dir + "/" + name;
-    std::ifstream f(candidate);
-    if (f) return candidate;
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
   }
   return name;  // the caller's open will fail and name the path as given
 }

@@ -28,8 +28,8 @@ namespace ehs::services {
 namespace {
 
 constexpr const char* kName = topics::kServicePlant;
-// How often the lockstep plant checks for a re-send (the re-send period itself is config).
-constexpr std::chrono::microseconds kLockstepPoll{500};
+// How often the lockstep plant checks, during its start-up, whether its readers are matched.
+constexpr std::chrono::microseconds kReadersPoll{500};
 
 // Lockstep: the start-up handshake waits until the readers the rig config asks
 // for are matched (a recorder must not miss the start), within the start-up timeout.
@@ -38,7 +38,7 @@ void wait_for_sensor_readers(const Publisher<msg::SensorSample>& out, const Serv
   const int min_readers = static_cast<int>(c.rig.timing().min_sensor_readers());
   while (c.settings.lockstep && out.matched_readers() < min_readers && !stop_requested() &&
          wall_clock_ns() - t_activate <= c.settings.startup_ns) {
-    std::this_thread::sleep_for(kLockstepPoll);
+    std::this_thread::sleep_for(kReadersPoll);
   }
 }
 
@@ -105,8 +105,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
     }
   };
   hooks.publish_stats = [&](std::int64_t now) { report.stats(node.stats(now, false)); };
-  const auto period = s.lockstep ? std::chrono::nanoseconds(kLockstepPoll)
-                                 : std::chrono::nanoseconds(s.period_ns);
+  const auto period = std::chrono::nanoseconds(s.lockstep ? s.lockstep_poll_ns : s.period_ns);
   const LoopEnd end = run_service_loop(dds, o, c, no_cut_off, period, hooks);
 
   // deactivate: the plant has no command any more; record and report.
@@ -118,8 +117,9 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   if (end != LoopEnd::kStartupTimeout && node.primed()) {
     // From the command for sample 0 (lockstep steps on DDS threads, often
     // before this loop sees the node primed), as floor_ring counts.
-    log_rate(node.current_sample(),
-             static_cast<double>(wall_clock_ns() - node.primed_ns()) * 1e-9);
+    // To the last step, not to this loop's next look (lockstep_poll_ns later).
+    const std::int64_t end_ns = node.finished() ? node.finished_ns() : wall_clock_ns();
+    log_rate(node.current_sample(), static_cast<double>(end_ns - node.primed_ns()) * 1e-9);
   }
   const msg::TimingStats final_stats = node.stats(wall_clock_ns(), true);
   report.stats(final_stats);

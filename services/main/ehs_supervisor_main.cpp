@@ -24,8 +24,9 @@ namespace ehs::services {
 namespace {
 
 constexpr const char* kName = topics::kServiceSupervisor;
-// The loop watchdog, the lockstep stall watchdog and the status run at this rate (timeouts are config).
-constexpr std::chrono::milliseconds kPoll{1};
+// Real time: the loop watchdog and the status run at this rate (timeouts are
+// config); lockstep polls every LoopSettings::lockstep_poll_ns.
+constexpr std::chrono::milliseconds kRealTimePoll{1};
 // The status also goes out on every change; this keeps ehsctl watch's counters fresh.
 constexpr std::int64_t kStatusPeriodNs = 100'000'000;
 
@@ -90,7 +91,9 @@ int run_supervisor(const ServiceOptions& o, const ServiceConfig& c) {
     report.stats(node.request_stats(now, false));
     report.stats(node.sensor_stats(now, false));
   };
-  const LoopEnd end = run_service_loop(dds, o, c, cut_off, kPoll, hooks);
+  const auto period = c.settings.lockstep ? std::chrono::nanoseconds(c.settings.lockstep_poll_ns)
+                                          : std::chrono::nanoseconds(kRealTimePoll);
+  const LoopEnd end = run_service_loop(dds, o, c, cut_off, period, hooks);
   // deactivate: valve to its safe state before leaving.
   node.enter_safe_state("supervisor stopped", wall_clock_ns());
   mode_commands.reset();

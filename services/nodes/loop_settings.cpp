@@ -1,5 +1,6 @@
 #include "services/nodes/loop_settings.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "services/app/rig_config.h"
@@ -18,6 +19,8 @@ LoopSettings make_loop_settings(const config::Scenario& scenario, const config::
   s.watchdog_ns = to_ns(t.watchdog_period_s());
   s.resend_ns = to_ns(t.lockstep_resend_s());
   s.stall_ns = to_ns(t.lockstep_stall_timeout_s());
+  s.lockstep_poll_ns = std::min(std::min(s.resend_ns, s.stall_ns) / kLockstepPollsPerInterval,
+                                kLockstepPollCeilingNs);
   s.startup_ns = to_ns(t.startup_timeout_s());
   s.max_missed_requests = t.max_missed_requests();
   s.max_held_commands = t.max_held_commands();

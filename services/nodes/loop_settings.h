@@ -11,6 +11,12 @@
 
 namespace ehs::services {
 
+// Lockstep polls per interval the poll serves (the re-send, the stall
+// timeout): each comes at most a tenth late. At most 10 ms whatever they
+// are: a tenth of the supervisor's 100 ms status period.
+inline constexpr std::int64_t kLockstepPollsPerInterval = 10;
+inline constexpr std::int64_t kLockstepPollCeilingNs = 10'000'000;
+
 struct LoopSettings {
   bool lockstep = true;
   double sample_time_s = 0.0;     // T
@@ -19,6 +25,12 @@ struct LoopSettings {
   TimingThresholds thresholds;    // arrival verdicts (ages judged in real time only)
   std::int64_t watchdog_ns = 0;
   std::int64_t resend_ns = 0;     // lockstep re-send of the pending sensor sample
+  // Lockstep: how often the plant's and the supervisor's loops look after
+  // what no sample triggers (re-sends, the stall watchdog, queued mode
+  // commands, the status, the end). The samples step on DDS threads; a
+  // finer poll only wakes the process (the 1 ms and 0.5 ms polls it replaced
+  // were ~1 context switch per step, docs/benchmarks.md).
+  std::int64_t lockstep_poll_ns = 0;
   std::int64_t stall_ns = 0;      // lockstep supervisor stall timeout
   std::int64_t startup_ns = 0;
   std::uint32_t max_missed_requests = 0;

@@ -40,7 +40,8 @@ void PlantNode::start(std::int64_t now_ns) {
   publish_current(now_ns);
 }
 
-void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool published) {
+void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool published,
+                          std::int64_t now_ns) {
   PlantTraceRow row;
   row.k = k_;
   row.t = current_.t;
@@ -61,6 +62,7 @@ void PlantNode::step_with(double u_ma, std::uint32_t source, bool fresh, bool pu
   ++k_;
   if (k_ >= settings_.steps) {
     finished_ = true;
+    finished_ns_ = now_ns;
     return;
   }
   // t_k = k T exactly as sim/closed_loop.cpp computes it.
@@ -98,7 +100,7 @@ void PlantNode::on_command(const msg::ValveCommand& cmd, const SampleOrigin& fro
       newest_ = cmd;  // real time: tick() applies it
       return;
     }
-    step_with(cmd.u_ma(), cmd.source(), true, true);
+    step_with(cmd.u_ma(), cmd.source(), true, true, now_ns);
     if (!finished_) {
       current_msg_ = to_msg(current_, now_ns, run_id_);
       publish_current(now_ns);
@@ -154,7 +156,7 @@ void PlantNode::tick(std::uint64_t due_k, std::int64_t now_ns) {
     const double u = driver_null ? 0.0 : held_u_ma_;
     const std::uint32_t source = driver_null ? msg::COMMAND_SAFE_NULL : held_source_;
     // Only the last of the periods is published; the others are skipped.
-    step_with(u, source, fresh, i == 0);
+    step_with(u, source, fresh, i == 0, now_ns);
   }
   if (!finished_) {
     current_msg_ = to_msg(current_, now_ns, run_id_);
@@ -170,6 +172,11 @@ std::int64_t PlantNode::primed_ns() const {
 bool PlantNode::primed() const {
   std::lock_guard<std::mutex> lock(mu_);
   return primed_;
+}
+
+std::int64_t PlantNode::finished_ns() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return finished_ns_;
 }
 
 bool PlantNode::finished() const {

@@ -74,6 +74,7 @@ class PlantNode {
   bool primed() const;    // the command for sample 0 arrived
   std::int64_t primed_ns() const;  // when it arrived (0 before)
   bool finished() const;  // every sample of the scenario was stepped
+  std::int64_t finished_ns() const;  // when the last one was (0 before)
   std::uint64_t current_sample() const;
   // Rows in memory (the default; tests) or, once a sink is set, handed to it
   // as each sample is stepped (ehs-plant streams them to its trace file, so
@@ -84,7 +85,8 @@ class PlantNode {
 
  private:
   void publish_current(std::int64_t now_ns);
-  void step_with(double u_ma, std::uint32_t source, bool fresh, bool published);
+  void step_with(double u_ma, std::uint32_t source, bool fresh, bool published,
+                 std::int64_t now_ns);
 
   const LoopSettings settings_;
   const std::uint64_t run_id_;
@@ -98,6 +100,7 @@ class PlantNode {
   bool primed_ = false;
   std::int64_t primed_ns_ = 0;
   bool finished_ = false;
+  std::int64_t finished_ns_ = 0;
   plant::SensorSample current_;      // sample k, drawn once (the noise sequence is part of the result)
   msg::SensorSample current_msg_;    // as published (re-sends repeat it)
   std::int64_t last_publish_ns_ = 0;

@@ -2,6 +2,7 @@
 // rules, each error naming file, line, field and value.
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -128,6 +129,22 @@ TEST(ConfigLoader, MissingFileIsNamed) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/scenario.pbtxt"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
+}
+
+// A directory opens as an empty stream, which parsed as every default: a
+// rig file that had become a directory ran a lockstep rig where real time was
+// meant, without a word.
+TEST(ConfigLoader, ADirectoryIsRefusedNamingIt) {
+  const std::string dir = ::testing::TempDir() + "ehs_config_dir_test";
+  std::filesystem::create_directories(dir);
+  try {
+    load_scenario(dir);
+    FAIL() << "a directory loaded as a scenario";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(dir);
 }
 
 TEST(ConfigLoader, EveryShippedFileLoads) {

@@ -29,6 +29,7 @@ ehs_add_test(services_topic_key_test
 
 ehs_add_test(services_loop_test
   SOURCES rig_loop_test.cpp sequence_sanity_test.cpp plant_restart_node_test.cpp
+          loop_settings_test.cpp
   LIBS ehs_rig_nodes ehs_sim_core
   LABELS unit)
 

@@ -159,6 +159,9 @@ TEST(RigLoop, LockstepRecoversLostSamplesByResendWithoutChangingTheRun) {
     }
   }
   EXPECT_GT(stalls, 10);
+  // The last step's time (ehs-plant's samples/s line ends there, not at its next poll).
+  EXPECT_GT(now, 0);
+  EXPECT_EQ(rig.plant.finished_ns(), now);
   expect_identical(reference_run(s, "narc"), rig.plant.take_trace(), rig.controller.take_trace());
 }
 
