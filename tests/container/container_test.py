@@ -92,6 +92,17 @@ CONTROL_SCENARIO_S = 5
 KEYSTORE_MOUNT = "/etc/ehs/keystore"  # docker/compose.yml
 KEYSTORE_IDENTITIES = {"plant": "plant", "filter": "filter", "controller": "controller",
                        "supervisor": "supervisor"}
+# The real-time fault tests (kill, disconnect, restart) run their loop at
+# 500 Hz. At the paper's 1 kHz the secure loop over container UDP took about
+# 1.6-1.8 of the 2 cores of the 2026-12-18 16:00 host (top: supervisor 41-53 %,
+# plant 30-47 %, filter 23-41 % per core); the supervisor's socket queue
+# reached 183 kB with 7 056 datagrams dropped by the kernel in 35 s, and in
+# CI the loop collapsed into FAULT (1000 consecutive requests missing) before
+# any fault was injected. These tests are about the controller's death,
+# cut-off and restart, which the rate does not change; the loop's own speed
+# at 1 kHz is a benchmark (docs/benchmarks.md). NARC with the stable gains
+# tracks at 2 ms as at 1 ms (ehs-sim: M 0.082 / 0.079 mm).
+FAULT_TESTS_SAMPLE_TIME_S = 0.002
 LOCKSTEP_RIG = "rig/lockstep_udp.pbtxt"
 REALTIME_RIG = "rig/realtime_udp_container.pbtxt"
 
@@ -292,7 +303,7 @@ def check_compose_secure(compose, path, env):
 class Rig:
     """One docker/compose.yml project of a test run, driven with bounded calls."""
 
-    def __init__(self, t, args, name, rig, domain, duration_s=None):
+    def __init__(self, t, args, name, rig, domain, duration_s=None, sample_time_s=None):
         self.compose = h.compose_command()
         if self.compose is None:
             raise h.Skip("no docker compose plugin or docker-compose on PATH")
@@ -307,7 +318,7 @@ class Rig:
         self.duration_s = duration_s  # None: the shipped 20 s scenario
         scenario = "condition1_nominal.pbtxt"
         if duration_s is not None:
-            scenario = self.longer_scenario(args, duration_s)
+            scenario = self.longer_scenario(args, duration_s, sample_time_s)
             rig = "/etc/ehs/rig.pbtxt"
         t.add_project(self.compose + self.files, self.project)
         # Secure from nothing: a keystore directory that does not exist yet.
@@ -321,16 +332,21 @@ class Rig:
                         EHS_SCENARIO=scenario, EHS_KEYSTORE_DIR=self.keystore)
         self.t0 = time.monotonic()
 
-    def longer_scenario(self, args, duration_s):
+    def longer_scenario(self, args, duration_s, sample_time_s=None):
         """The nominal scenario lasting duration_s (room for a fault and a
-        recovery) and escalating to FAULT after MISSES_TO_FAULT missing
-        requests, mounted into every service by a compose override file."""
+        recovery), with sample time sample_time_s if given, and escalating to
+        FAULT after MISSES_TO_FAULT missing requests, mounted into every
+        service by a compose override file."""
         src = os.path.join(args.source_dir, "configs", "condition1_nominal.pbtxt")
         with open(src) as f:
             text = f.read()
         text, n = re.subn(r"(?m)^duration_s: .*$", "duration_s: %g" % duration_s, text)
         if n != 1:
             raise h.Failure("%s: no duration_s line to replace" % src)
+        if sample_time_s is not None:
+            text, n = re.subn(r"(?m)^sample_time_s: .*$", "sample_time_s: %g" % sample_time_s, text)
+            if n != 1:
+                raise h.Failure("%s: no sample_time_s line to replace" % src)
         # Into the scenario's own supervisor block when it has one (a message
         # field may appear only once in a text file).
         # The loop watchdog at 1 s: the secure real-time container rig (UDP,
@@ -353,6 +369,20 @@ class Rig:
         # The rig file of the source tree under test (the image ships the same
         # one when container.image built it from this tree).
         rig_src = os.path.join(args.source_dir, "configs", self.rig_file)
+        if sample_time_s is not None:
+            # The watchdog (1.5 T) and the DDS deadline (3 T) keep the
+            # proportions their defaults have at 1 ms (idl/ehs_rig.proto).
+            with open(rig_src) as f:
+                rig_text = f.read()
+            rig_text, n = re.subn(r"(?m)^timing \{",
+                                  "timing {\n  watchdog_period_s: %g\n  deadline_s: %g"
+                                  % (1.5 * sample_time_s, 3 * sample_time_s), rig_text, count=1)
+            if n != 1:
+                raise h.Failure("%s: no timing block to extend" % rig_src)
+            rig_src = os.path.join(out, "rig.pbtxt")
+            with open(rig_src, "w") as f:
+                f.write(rig_text)
+            os.chmod(rig_src, 0o644)
         rig_mount = "%s:/etc/ehs/rig.pbtxt:ro" % rig_src
         override = os.path.join(out, "compose.override.yml")
         with open(override, "w") as f:
@@ -677,8 +707,8 @@ def sources_after(plant, k):
     return out
 
 
-def realtime_rig(t, args, name, domain, duration_s=None):
-    rig = Rig(t, args, name, REALTIME_RIG, domain, duration_s)
+def realtime_rig(t, args, name, domain, duration_s):
+    rig = Rig(t, args, name, REALTIME_RIG, domain, duration_s, FAULT_TESTS_SAMPLE_TIME_S)
     rig.up()
     # Healthy = inputs delivering: the sample-0 handshake is over and every hop
     # sees samples (gap of phase 1: real time over UDP never started).
