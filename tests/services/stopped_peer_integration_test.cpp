@@ -51,6 +51,15 @@ std::string transport_under_test() {
   return t != nullptr && *t != '\0' ? t : "SHARED_MEMORY";
 }
 
+// One of the supervisor's loop verdicts (docs/supervisor.md, the fault
+// table): the controller stalled or lost, or the plant or the filter lost.
+bool is_loop_verdict(const std::string& reason) {
+  for (const char* v : {"controller stalled", "controller lost", "plant lost", "filter lost"}) {
+    if (reason.find(v) != std::string::npos) return true;
+  }
+  return false;
+}
+
 TEST(StoppedPeer, AControllerStoppedAgainAndAgainTakesNoPeerDownOnSharedMemory) {
   const ts::ScopedDir tmp;
   const std::string& dir = tmp.path;
@@ -83,12 +92,20 @@ TEST(StoppedPeer, AControllerStoppedAgainAndAgainTakesNoPeerDownOnSharedMemory) 
       }
     }
   }
-  // The supervisor judged the stop, with the right cause, and still answers.
+  // The supervisor judged the stop as a loop fault, and still answers. Which
+  // process it names is not this test's business: a controller stopped while
+  // it holds the lock of the supervisor's shared-memory port (it was pushing
+  // a valve request) leaves that port deaf to every sender, the plant's
+  // samples included, and the supervisor hears what a plant killed after its
+  // valve command looks like: "plant lost" (seen once in 80 sequential
+  // integration tests, 2026-12-17).
+  // docs/distributed-rig.md, "Known limits"; the tests that judge the cause of
+  // a stopped controller run over UDP (SupervisorFaults.StoppedController...).
   const bool faulted = watch.wait(5, [&](const msg::SupervisorStatus&) {
     return watch.fault_ns().has_value();
   });
   EXPECT_TRUE(faulted) << watch.describe();
-  EXPECT_NE(watch.fault_reason().find("controller"), std::string::npos) << watch.fault_reason();
+  EXPECT_TRUE(is_loop_verdict(watch.fault_reason())) << watch.fault_reason();
   const ts::Output status = ts::run({EHSCTL_BIN, "--domain", kDomain, "--rig", rig, "status"},
                                     dir + "/ehsctl.log", 30);
   EXPECT_EQ(status.exit_code, 0) << status.text;
