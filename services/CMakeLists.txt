@@ -57,6 +57,7 @@ add_library(ehs_rig_dds STATIC
   app/service_main.cpp
   app/service_options.cpp
   app/service_reporter.cpp
+  app/start_gate.cpp
   app/stop_signal.cpp
   app/trace_files.cpp)
 target_link_libraries(ehs_rig_dds PUBLIC ehs_rig_nodes ehs_security ehs_topic_pubsub fastrtps CLI11::CLI11

@@ -14,6 +14,7 @@
 
 #include <google/protobuf/text_format.h>
 
+#include "services/app/start_gate.h"
 #include "services/app/trace_files.h"
 #include "services/launcher/handshake_retry.h"
 #include "services/launcher/launcher_reports.h"
@@ -21,6 +22,7 @@
 #include "services/launcher/rig_startup.h"
 #include "services/launcher/run_records.h"
 #include "services/pubsub/dds_participant.h"
+#include "services/recorder/recorder_status.h"
 #include "services/topics/topic_names.h"
 
 namespace ehs::services {
@@ -205,11 +207,19 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
   const bool recording = !req.record_file.empty();
   if (recording) start_recorder(req, files, procs, reports, startup);
   start_loop_services(req, files, procs);
-  if (recording) startup.await_recorder_matched();
+  if (recording) startup.await_recorder_matched(recorder::kLoopTopics - 1);
   startup.await_loop_services_active();
-  ChildProcess& plant = procs.start(
-      topics::kServicePlant,
-      service_argv(req, files, topics::kServicePlant, {"--trace-out", files.plant_record}));
+  std::vector<std::string> plant_extra = {"--trace-out", files.plant_record};
+  if (recording) plant_extra.push_back("--hold-start");
+  ChildProcess& plant =
+      procs.start(topics::kServicePlant,
+                  service_argv(req, files, topics::kServicePlant, std::move(plant_extra)));
+  if (recording) {
+    // Its sensor writer matched by the recorder's reader, not only the other
+    // way round: then sample 0 is in the file (start_gate.h).
+    startup.await_recorder_matched(recorder::kLoopTopics);
+    plant.signal(kStartGateSignal);
+  }
   run_to_the_end(req, procs, reports, startup, plant, t_start);
   stop_services(procs, plant);
   // A run shorter than ehs-rig's own discovery of the plant: its report came late.

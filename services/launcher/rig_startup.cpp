@@ -52,14 +52,14 @@ void RigStartup::await(const std::function<bool()>& ready, const std::string& no
   }
 }
 
-void RigStartup::await_recorder_matched() {
+void RigStartup::await_recorder_matched(int topics) {
   await(
       [&] {
-        return recorder::matched_from_detail(reports_.detail(topics::kServiceRecorder)) >=
-               recorder::kLoopTopics - 1;
+        return recorder::matched_from_detail(reports_.detail(topics::kServiceRecorder)) >= topics;
       },
-      std::string(topics::kServiceRecorder) + " did not match the loop writers within " +
-          std::to_string(req_.rig.timing().startup_timeout_s()) + " s");
+      std::string(topics::kServiceRecorder) + " did not match the writers of " +
+          std::to_string(topics) + " of " + std::to_string(recorder::kLoopTopics) +
+          " loop topics within " + std::to_string(req_.rig.timing().startup_timeout_s()) + " s");
 }
 
 void RigStartup::await_loop_services_active() {

@@ -2,7 +2,8 @@
 // What ehs-rig waits for while one start of the rig comes up, before and
 // just after the plant starts: the recorder active and matched, then the
 // filter, controller and supervisor heard ACTIVE by ehs-rig's own reader
-// (their reports are the run's result: timing stats, faults), then the plant.
+// (their reports are the run's result: timing stats, faults), then the plant,
+// held until the recorder has matched it too (start_gate.h).
 // A process that ends first, or the start-up timeout, stops the start with a
 // RigFailure naming it. Secure, a DDS-Security handshake of ehs-rig's own
 // participant with a rig process that never finishes (Fast DDS 2.9.1,
@@ -35,9 +36,10 @@ class RigStartup {
 
   // Waits until ready(); `not_ready` is the start-up timeout's message.
   void await(const std::function<bool()>& ready, const std::string& not_ready);
-  // The recorder has matched the writers of every loop topic but the sensor
-  // samples (loop topics are volatile: a late match loses samples).
-  void await_recorder_matched();
+  // The recorder has matched the writers of `topics` loop topics (loop topics
+  // are volatile: a late match loses samples): before the plant starts, the
+  // filter's, controller's and supervisor's; before its go, the plant's too.
+  void await_recorder_matched(int topics);
   // Filter, controller and supervisor heard ACTIVE: then the plant may start.
   void await_loop_services_active();
   // Once per monitoring poll while the run goes: until ehs-rig has heard all

@@ -2,7 +2,7 @@
 // I/O driver in its place). Publishes ehs/sensor_sample, applies
 // ehs/valve_command; lockstep or real time by the rig config.
 //
-//   ehs-plant --scenario FILE [--rig FILE] [--domain N] [--trace-out FILE]
+//   ehs-plant --scenario FILE [--rig FILE] [--domain N] [--trace-out FILE] [--hold-start]
 
 #include <chrono>
 #include <cstdio>
@@ -15,6 +15,7 @@
 #include "services/app/rig_config.h"
 #include "services/app/service_loop.h"
 #include "services/app/service_main.h"
+#include "services/app/start_gate.h"
 #include "services/app/stop_signal.h"
 #include "services/app/trace_files.h"
 #include "services/nodes/plant_node.h"
@@ -42,6 +43,17 @@ void wait_for_sensor_readers(const Publisher<msg::SensorSample>& out, const Serv
   }
 }
 
+// ehs-rig's go for a held plant (--hold-start, start_gate.h), within the start-up timeout.
+void wait_for_the_go(const ServiceConfig& c, std::int64_t t_activate) {
+  while (!start_released() && !stop_requested() &&
+         wall_clock_ns() - t_activate <= c.settings.startup_ns) {
+    std::this_thread::sleep_for(kReadersPoll);
+  }
+  if (!start_released() && !stop_requested()) {
+    log_line(kName, "no go within the start-up timeout (--hold-start): starting without it");
+  }
+}
+
 void log_rate(std::uint64_t stepped, double loop_s) {
   char rate[160];
   std::snprintf(rate, sizeof rate,
@@ -51,10 +63,11 @@ void log_rate(std::uint64_t stepped, double loop_s) {
   log_line(kName, rate);
 }
 
-int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
+int run_plant(const ServiceOptions& o, const ServiceConfig& c, bool hold_start) {
   const LoopSettings& s = c.settings;
   // activate
   const std::int64_t t_activate = wall_clock_ns();
+  if (hold_start) install_start_gate();  // before the domain hears this plant
   DdsParticipant dds(c.rig, c.qos_file, kName);
   raise_loop_thread_priority(c.rig, kName);  // before the readers (realtime_priority.h)
   ServiceReporter report(dds, kName, o.health_file);
@@ -78,6 +91,7 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c) {
   // polls for the answers, real time ticks on the loop's period (a skipped
   // period is integrated by PlantNode::tick, never burst).
   wait_for_sensor_readers(*sensor_out, c, t_activate);
+  if (hold_start) wait_for_the_go(c, t_activate);
   node.start(wall_clock_ns());
   // The loop tick at which this loop first saw the node primed: real-time
   // sample k is due primed_tick + k. Seen here, not asked of the node: the
@@ -137,6 +151,14 @@ int main(int argc, char** argv) {
   svc::ServiceProgram p;
   p.name = svc::topics::kServicePlant;
   p.options.trace = true;
-  p.run = svc::run_plant;
+  bool hold_start = false;
+  p.add_options = [&hold_start](CLI::App& app) {
+    app.add_flag("--hold-start", hold_start,
+                 "Publish sample 0 only after SIGUSR1 (ehs-rig's go, once its recorder has "
+                 "matched this plant's sensor writer)");
+  };
+  p.run = [&hold_start](const svc::ServiceOptions& o, const svc::ServiceConfig& c) {
+    return svc::run_plant(o, c, hold_start);
+  };
   return svc::service_main(p, argc, argv);
 }

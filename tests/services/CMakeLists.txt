@@ -105,7 +105,7 @@ ehs_add_test(services_loop_timing_qos_test
 
 # ehs-recorder (docs/recording.md). The loop logic without DDS and the wire
 # bytes (PubSubType::serialize = recording/cdr_codec.h); then the real
-# recorder on the rig. Domains 210-214: the brief asked for
+# recorder on the rig. Domains 210-214 and 220: the brief asked for
 # 240-254, but Fast DDS (and idl/ehs_rig.proto's domain_id max) stops at 232.
 ehs_add_test(services_recorder_unit_test
   SOURCES recorder_node_test.cpp ${CMAKE_SOURCE_DIR}/tests/recording/cdr_fill.cpp

@@ -1,8 +1,9 @@
-// ehs-recorder on the real rig (label integration, DDS domains 210-212; see
-// the note in tests/services/CMakeLists.txt): the metrics of a recorded
-// lockstep run equal the run's own and ehs-sim's; a recorder killed with -9
-// leaves a readable file and loses at most its flush policy's bound; a bad
-// configuration is refused before joining the domain.
+// ehs-recorder on the real rig (label integration, DDS domains 210-212 and
+// 220; see the note in tests/services/CMakeLists.txt): the metrics of a
+// recorded lockstep run equal the run's own and ehs-sim's; a recorder killed
+// with -9 leaves a readable file and loses at most its flush policy's bound;
+// a bad configuration is refused before joining the domain; a plant held for
+// its recorder (--hold-start) steps nothing until ehs-rig's go.
 
 #include <signal.h>
 #include <sys/stat.h>
@@ -17,10 +18,12 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <gtest/gtest.h>
 
+#include "hand_started_rig.h"
 #include "integration_helpers.h"
 #include "participant_watcher.h"
 #include "recording/run_recording.h"
 #include "recording/report/recording_metrics.h"
+#include "services/app/start_gate.h"
 
 namespace ehs::services {
 namespace {
@@ -237,6 +240,33 @@ TEST(RecorderIntegration, BadConfigIsRefusedBeforeJoiningTheDomainAndSigtermStop
   EXPECT_TRUE(r.warning.empty()) << r.warning;
   EXPECT_EQ(r.info.source, recording::kSourceRig);
   EXPECT_TRUE(r.file.complete);
+}
+
+// ehs-rig holds its plant until the recorder has matched the plant's sensor
+// writer (a best-effort reader drops the samples of a writer it has not
+// matched yet: once in CI, a recording lost the first 39 samples of a run).
+// The hold itself: nothing stepped for longer than the whole run takes, then
+// the go, and the run to its end.
+TEST(PlantStartGate, AHeldPlantStepsNothingUntilItsGo) {
+  const ts::ScopedDir tmp;
+  const std::string& dir = tmp.path;
+  const std::string scenario = ts::scenario_file(dir, "condition1_nominal.pbtxt", 1.0);
+  const std::string rig_file = dir + "/rig.pbtxt";
+  ts::write_text(rig_file, "clock: LOCKSTEP\n");
+  ts::HandStartedRig rig(dir, scenario, rig_file, "220");
+  rig.start_all({{ts::kPlantService, {"--hold-start"}}});
+  // Unheld, the 1 s lockstep run is over in about 2 s from the start here.
+  constexpr auto kHeld = std::chrono::seconds(4);
+  std::this_thread::sleep_for(kHeld);
+  ASSERT_TRUE(rig.process(ts::kPlantService).running()) << rig.logs();
+  EXPECT_EQ(rig.log(ts::kPlantService).find("stepped"), std::string::npos) << rig.logs();
+
+  rig.process(ts::kPlantService).signal(kStartGateSignal);
+  ASSERT_TRUE(rig.wait_ended(ts::kPlantService, 30.0)) << rig.logs();
+  EXPECT_TRUE(rig.process(ts::kPlantService).exited_ok()) << rig.logs();
+  const std::string plant = rig.log(ts::kPlantService);
+  EXPECT_NE(plant.find("stepped 1000 samples"), std::string::npos) << plant;
+  EXPECT_EQ(plant.find("no go within"), std::string::npos) << plant;
 }
 
 }  // namespace
