@@ -29,8 +29,8 @@ namespace ehs::services {
 namespace {
 
 constexpr const char* kName = topics::kServicePlant;
-// How often the lockstep plant checks, during its start-up, whether its readers are matched.
-constexpr std::chrono::microseconds kReadersPoll{500};
+// How often the plant checks, during its start-up, whether its readers are matched and its go came.
+constexpr std::chrono::microseconds kStartUpPoll{500};
 
 // Lockstep: the start-up handshake waits until the readers the rig config asks
 // for are matched (a recorder must not miss the start), within the start-up timeout.
@@ -39,7 +39,7 @@ void wait_for_sensor_readers(const Publisher<msg::SensorSample>& out, const Serv
   const int min_readers = static_cast<int>(c.rig.timing().min_sensor_readers());
   while (c.settings.lockstep && out.matched_readers() < min_readers && !stop_requested() &&
          wall_clock_ns() - t_activate <= c.settings.startup_ns) {
-    std::this_thread::sleep_for(kReadersPoll);
+    std::this_thread::sleep_for(kStartUpPoll);
   }
 }
 
@@ -47,7 +47,7 @@ void wait_for_sensor_readers(const Publisher<msg::SensorSample>& out, const Serv
 void wait_for_the_go(const ServiceConfig& c, std::int64_t t_activate) {
   while (!start_released() && !stop_requested() &&
          wall_clock_ns() - t_activate <= c.settings.startup_ns) {
-    std::this_thread::sleep_for(kReadersPoll);
+    std::this_thread::sleep_for(kStartUpPoll);
   }
   if (!start_released() && !stop_requested()) {
     log_line(kName, "no go within the start-up timeout (--hold-start): starting without it");
