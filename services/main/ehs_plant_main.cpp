@@ -32,26 +32,41 @@ constexpr const char* kName = topics::kServicePlant;
 // How often the plant checks, during its start-up, whether its readers are matched and its go came.
 constexpr std::chrono::microseconds kStartUpPoll{500};
 
-// Lockstep: the start-up handshake waits until the readers the rig config asks
-// for are matched (a recorder must not miss the start), within the start-up timeout.
-void wait_for_sensor_readers(const Publisher<msg::SensorSample>& out, const ServiceConfig& c,
-                             std::int64_t t_activate) {
-  const int min_readers = static_cast<int>(c.rig.timing().min_sensor_readers());
-  while (c.settings.lockstep && out.matched_readers() < min_readers && !stop_requested() &&
-         wall_clock_ns() - t_activate <= c.settings.startup_ns) {
+enum class StartWait { kDone, kTimedOut, kHandshakeStalled };
+
+// Waits, before sample 0, until `done()` (or a stop) within the start-up
+// timeout. A DDS-Security handshake of this plant that stalls meanwhile ends
+// the wait: the service loop then ends on it (exit 7) and ehs-rig starts the
+// rig again. Unwatched, a held plant whose handshake with the recorder had
+// stalled waited for a go that never came, and the run failed on the
+// services' start-up timeout instead.
+StartWait wait_at_start(const DdsParticipant& dds, const ServiceConfig& c, std::int64_t t_activate,
+                        const std::function<bool()>& done) {
+  for (;;) {
+    if (done() || stop_requested()) return StartWait::kDone;
+    const std::int64_t now = wall_clock_ns();
+    if (now - t_activate > c.settings.startup_ns) return StartWait::kTimedOut;
+    if (!dds.stalled_handshakes(now).empty()) return StartWait::kHandshakeStalled;
     std::this_thread::sleep_for(kStartUpPoll);
   }
 }
 
-// ehs-rig's go for a held plant (--hold-start, start_gate.h), within the start-up timeout.
-void wait_for_the_go(const ServiceConfig& c, std::int64_t t_activate) {
-  while (!start_released() && !stop_requested() &&
-         wall_clock_ns() - t_activate <= c.settings.startup_ns) {
-    std::this_thread::sleep_for(kStartUpPoll);
+// Lockstep: sample 0 waits for the readers the rig config asks for (a
+// recorder must not miss the start); held (--hold-start), for ehs-rig's go
+// as well (start_gate.h). False when a handshake stalled.
+bool wait_before_sample_zero(const DdsParticipant& dds, const Publisher<msg::SensorSample>& out,
+                             const ServiceConfig& c, std::int64_t t_activate, bool hold_start) {
+  const int min_readers = static_cast<int>(c.rig.timing().min_sensor_readers());
+  StartWait w = wait_at_start(dds, c, t_activate, [&] {
+    return !c.settings.lockstep || out.matched_readers() >= min_readers;
+  });
+  if (w == StartWait::kDone && hold_start) {
+    w = wait_at_start(dds, c, t_activate, start_released);
+    if (w == StartWait::kTimedOut) {
+      log_line(kName, "no go within the start-up timeout (--hold-start): starting without it");
+    }
   }
-  if (!start_released() && !stop_requested()) {
-    log_line(kName, "no go within the start-up timeout (--hold-start): starting without it");
-  }
+  return w != StartWait::kHandshakeStalled;
 }
 
 void log_rate(std::uint64_t stepped, double loop_s) {
@@ -90,9 +105,9 @@ int run_plant(const ServiceOptions& o, const ServiceConfig& c, bool hold_start) 
   // run: the start-up handshake on sample 0 (both clocks), then lockstep
   // polls for the answers, real time ticks on the loop's period (a skipped
   // period is integrated by PlantNode::tick, never burst).
-  wait_for_sensor_readers(*sensor_out, c, t_activate);
-  if (hold_start) wait_for_the_go(c, t_activate);
-  node.start(wall_clock_ns());
+  if (wait_before_sample_zero(dds, *sensor_out, c, t_activate, hold_start)) {
+    node.start(wall_clock_ns());
+  }
   // The loop tick at which this loop first saw the node primed: real-time
   // sample k is due primed_tick + k. Seen here, not asked of the node: the
   // command that primes it arrives on a DDS thread, between two ticks, and a

@@ -340,6 +340,31 @@ TEST_F(SecureRig, AStalledHandshakeWithARigProcessStartsTheRigAgain) {
   }
 }
 
+// The plant before sample 0 (waiting for its readers, or held for ehs-rig's
+// go: --hold-start) watches its handshakes too. Unwatched, a plant whose
+// handshake with the recorder had stalled waited for a go that never came,
+// and the run failed on the services' start-up timeout (exit 3) where ehs-rig
+// would have started it again. The stand-in above, named ehs-recorder.
+TEST_F(SecureRig, AHeldPlantWhoseHandshakeStallsExitsToBeStartedAgain) {
+  const ts::ScopedDir tmp;
+  const int domain = 192;
+  const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
+  const std::string rig = tmp.path + "/rig.pbtxt";
+  ts::write_text(rig,
+                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
+                 "timing { startup_timeout_s: 10 }\nsecurity { handshake_timeout_s: 2.5 }\n");
+  std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
+  args.insert(args.end(), {"--name", "ehs-recorder"});
+  Intruder peer("ehs-recorder", domain, args, tmp.path);
+  peer.wait_running();
+  const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--rig", rig,
+                                "--domain", std::to_string(domain), "--keystore", rig_ks(),
+                                "--hold-start"},
+                               tmp.path + "/plant.log", 60);
+  EXPECT_EQ(o.exit_code, kExitHandshakeStalled) << o.text;
+  EXPECT_TRUE(named_as_stalled(o.text, "ehs-recorder")) << o.text;
+}
+
 // ehsctl under the same race (docs/ehsctl.md, "On a secure rig"): the
 // stand-in above, named ehs-supervisor, and no real supervisor. ehsctl sees
 // the handshake with "ehs-supervisor" stall, joins again with a fresh
