@@ -99,6 +99,13 @@ class SecureRig : public ::testing::Test {
             ks + "/identities/" + name + "/key.pem", "--permissions-ca", acc + "/ca/ca.pem",
             "--governance", acc + "/governance/encrypt.p7s", "--permissions", acc + "/permissions.p7s"};
   }
+  // A stand-in for Fast DDS's stalled handshake (see named_as_stalled below):
+  // the watcher's certificate with the forged permissions, named `name`.
+  static std::vector<std::string> stalling_stand_in_args(const std::string& name) {
+    std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
+    args.insert(args.end(), {"--name", name});
+    return args;
+  }
   static std::string* dir_;
 };
 std::string* SecureRig::dir_ = nullptr;
@@ -315,9 +322,7 @@ TEST_F(SecureRig, AStalledHandshakeWithARigProcessStartsTheRigAgain) {
                  "security { handshake_timeout_s: 2.5 start_attempts: 2 }\n");
   for (const char* name : {"ehs-recorder", "security-intruder"}) {
     const bool rig_process = std::string(name) == "ehs-recorder";
-    std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
-    args.insert(args.end(), {"--name", name});
-    Intruder peer(name, domain, args, tmp.path);
+    Intruder peer(name, domain, stalling_stand_in_args(name), tmp.path);
     peer.wait_running();
     const ts::Output o = rig_run(tmp.path, scenario, domain, {"--keystore", rig_ks(), "--rig", rig});
     EXPECT_NE(o.exit_code, 0) << o.text;
@@ -353,9 +358,7 @@ TEST_F(SecureRig, AHeldPlantWhoseHandshakeStallsExitsToBeStartedAgain) {
   ts::write_text(rig,
                  "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
                  "timing { startup_timeout_s: 10 }\nsecurity { handshake_timeout_s: 2.5 }\n");
-  std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
-  args.insert(args.end(), {"--name", "ehs-recorder"});
-  Intruder peer("ehs-recorder", domain, args, tmp.path);
+  Intruder peer("ehs-recorder", domain, stalling_stand_in_args("ehs-recorder"), tmp.path);
   peer.wait_running();
   const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--rig", rig,
                                 "--domain", std::to_string(domain), "--keystore", rig_ks(),
@@ -377,11 +380,11 @@ TEST_F(SecureRig, EhsctlJoinsAgainWhenItsHandshakeWithTheSupervisorStalls) {
   ts::write_text(rig,
                  "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
                  "security { handshake_timeout_s: 1.5 start_attempts: 2 }\n");
-  std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
+  std::vector<std::string> args = stalling_stand_in_args("ehs-supervisor");
   // Transports as a supervisor of this localhost_only rig has them: ehsctl
   // joins by loopback UDP alone (ehsctl_transport), which a stand-in on every
   // interface without the loopback never hears on a host with other interfaces.
-  args.insert(args.end(), {"--name", "ehs-supervisor", "--localhost-only"});
+  args.push_back("--localhost-only");
   Intruder peer("ehs-supervisor", domain, args, tmp.path);
   peer.wait_running();
   const auto t0 = std::chrono::steady_clock::now();
