@@ -79,8 +79,7 @@ class SecureRig : public ::testing::Test {
     pki(forged, {"permissions"}, roles);
     // Secure handshakes between many participants on a loaded 2-core host
     // take seconds; the services' startup timeout is not what is tested.
-    ts::write_text(rig_file(), "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
-                               "timing { startup_timeout_s: 30 }\n");
+    write_local_rig(rig_file(), "timing { startup_timeout_s: 30 }\n");
   }
   static void TearDownTestSuite() {
     if (!::testing::Test::HasFailure()) fs::remove_all(*dir_);
@@ -105,6 +104,12 @@ class SecureRig : public ::testing::Test {
     std::vector<std::string> args = identity_args(rig_ks(), "watcher", forged_ks());
     args.insert(args.end(), {"--name", name});
     return args;
+  }
+  // A rig file at `path`: the local lockstep rig on shared memory (the
+  // ehs-rig default), with `settings` (timing { ... }, security { ... }).
+  static std::string write_local_rig(const std::string& path, const std::string& settings) {
+    ts::write_text(path, "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n" + settings);
+    return path;
   }
   static std::string* dir_;
 };
@@ -315,11 +320,9 @@ TEST_F(SecureRig, AStalledHandshakeWithARigProcessStartsTheRigAgain) {
   const ts::ScopedDir tmp;
   const int domain = 190;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
-  const std::string rig = tmp.path + "/rig.pbtxt";
-  ts::write_text(rig,
-                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
-                 "timing { startup_timeout_s: 10 min_sensor_readers: 3 }\n"
-                 "security { handshake_timeout_s: 2.5 start_attempts: 2 }\n");
+  const std::string rig = write_local_rig(tmp.path + "/rig.pbtxt",
+                                          "timing { startup_timeout_s: 10 min_sensor_readers: 3 }\n"
+                                          "security { handshake_timeout_s: 2.5 start_attempts: 2 }\n");
   for (const char* name : {"ehs-recorder", "security-intruder"}) {
     const bool rig_process = std::string(name) == "ehs-recorder";
     Intruder peer(name, domain, stalling_stand_in_args(name), tmp.path);
@@ -354,10 +357,8 @@ TEST_F(SecureRig, AHeldPlantWhoseHandshakeStallsExitsToBeStartedAgain) {
   const ts::ScopedDir tmp;
   const int domain = 192;
   const std::string scenario = ts::scenario_file(tmp.path, "condition1_nominal.pbtxt", kRunS);
-  const std::string rig = tmp.path + "/rig.pbtxt";
-  ts::write_text(rig,
-                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
-                 "timing { startup_timeout_s: 10 }\nsecurity { handshake_timeout_s: 2.5 }\n");
+  const std::string rig = write_local_rig(
+      tmp.path + "/rig.pbtxt", "timing { startup_timeout_s: 10 }\nsecurity { handshake_timeout_s: 2.5 }\n");
   Intruder peer("ehs-recorder", domain, stalling_stand_in_args("ehs-recorder"), tmp.path);
   peer.wait_running();
   const ts::Output o = ts::run({ts::bin("ehs-plant"), "--scenario", scenario, "--rig", rig,
@@ -376,10 +377,8 @@ TEST_F(SecureRig, AHeldPlantWhoseHandshakeStallsExitsToBeStartedAgain) {
 TEST_F(SecureRig, EhsctlJoinsAgainWhenItsHandshakeWithTheSupervisorStalls) {
   const ts::ScopedDir tmp;
   const int domain = 191;
-  const std::string rig = tmp.path + "/rig.pbtxt";
-  ts::write_text(rig,
-                 "clock: LOCKSTEP\ntransport: SHARED_MEMORY\nlocalhost_only: true\n"
-                 "security { handshake_timeout_s: 1.5 start_attempts: 2 }\n");
+  const std::string rig =
+      write_local_rig(tmp.path + "/rig.pbtxt", "security { handshake_timeout_s: 1.5 start_attempts: 2 }\n");
   std::vector<std::string> args = stalling_stand_in_args("ehs-supervisor");
   // Transports as a supervisor of this localhost_only rig has them: ehsctl
   // joins by loopback UDP alone (ehsctl_transport), which a stand-in on every
