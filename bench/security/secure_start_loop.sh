@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # How often a secure rig fails to start, and how often it needed a second
 # start (docs/security.md, "Known limits"): N runs of a 0.5 s lockstep
-# condition-1 scenario through `ehs-rig run --secure`.
+# condition-1 scenario through `ehs-rig run --secure`, with `record` through
+# `ehs-rig run --secure --record` (the recorder is one more participant).
 #
-#   bench/security/secure_start_loop.sh N RIG_FILE [none|sign|encrypt]
+#   bench/security/secure_start_loop.sh N RIG_FILE [none|sign|encrypt] [record]
 #
 # Run it alone on its domain (or in a private network namespace): another rig
 # on the same domain would be heard. Prints one line per failed or restarted
@@ -14,10 +15,13 @@
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${EHS_BUILD_DIR:-$root/build}"
-n="${1:?usage: secure_start_loop.sh N RIG_FILE [none|sign|encrypt]}"
-rig="${2:?usage: secure_start_loop.sh N RIG_FILE [none|sign|encrypt]}"
+usage="usage: secure_start_loop.sh N RIG_FILE [none|sign|encrypt] [record]"
+n="${1:?$usage}"
+rig="${2:?$usage}"
 protection="${3:-encrypt}"
+record="${4:-}"
 case "$protection" in none|sign|encrypt) ;; *) echo "protection must be none, sign or encrypt, not '$protection'" >&2; exit 2 ;; esac
+case "$record" in ""|record) ;; *) echo "the fourth argument must be 'record' or nothing, not '$record'" >&2; exit 2 ;; esac
 [[ "$n" =~ ^[1-9][0-9]*$ ]] || { echo "N must be a positive whole number, not '$n'" >&2; exit 2; }
 [[ -f "$rig" ]] || { echo "$rig: no such rig file" >&2; exit 2; }
 work="$(mktemp -d)"
@@ -26,8 +30,10 @@ sed 's/^duration_s: .*/duration_s: 0.5/' "$root/configs/condition1_nominal.pbtxt
 failed=0 restarted=0 unheard=0
 for i in $(seq 1 "$n"); do
   out="$work/run$i.txt"
+  rec=()
+  [[ -n "$record" ]] && rec=(--record "$work/run$i.mcap")
   if ! timeout 120 "$build/services/ehs-rig" run "$work/scenario.pbtxt" --rig "$rig" \
-      --secure --protection "$protection" > "$out" 2>&1; then
+      --secure --protection "$protection" "${rec[@]}" > "$out" 2>&1; then
     failed=$((failed + 1))
     echo "run $i failed: $(grep -m1 'run failed\|latched fault' "$out")"
   fi
@@ -35,6 +41,7 @@ for i in $(seq 1 "$n"); do
     restarted=$((restarted + 1))
     echo "run $i restarted: $(grep -m1 'DDS-Security handshake with' "$out" | sed 's/^ *//')"
   fi
+  rm -f "$work/run$i.mcap"
   if ! grep -q "all four services active" "$out"; then
     unheard=$((unheard + 1))
     echo "run $i: ehs-rig never heard all four services active"

@@ -78,7 +78,8 @@ std::vector<std::string> service_argv(const RigRunRequest& req, const RunFiles& 
   return a;
 }
 
-// The recorder first: its readers must exist before the first sample.
+// The recorder last, beside the held plant (--hold-start): the plant steps
+// only once the recorder has matched it, so sample 0 is in the file.
 void start_recorder(const RigRunRequest& req, const RunFiles& f, RigProcesses& procs,
                     const LauncherReports& reports, RigStartup& startup) {
   std::vector<std::string> extra = {"--out", req.record_file, "--controller", req.law};
@@ -205,9 +206,7 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
   }
   RigStartup startup(req, procs, reports, dds, t_start);
   const bool recording = !req.record_file.empty();
-  if (recording) start_recorder(req, files, procs, reports, startup);
   start_loop_services(req, files, procs);
-  if (recording) startup.await_recorder_matched(recorder::kLoopTopics - 1);
   startup.await_loop_services_active();
   std::vector<std::string> plant_extra = {"--trace-out", files.plant_record};
   if (recording) plant_extra.push_back("--hold-start");
@@ -215,6 +214,13 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
       procs.start(topics::kServicePlant,
                   service_argv(req, files, topics::kServicePlant, std::move(plant_extra)));
   if (recording) {
+    // One newcomer at a time: Fast DDS 2.9.1's handshakes race when a
+    // participant discovers two at once (docs/security.md, "Known limits"),
+    // so the recorder joins only once ehs-rig has heard the held plant.
+    startup.await([&] { return reports.active(topics::kServicePlant); },
+                  std::string(topics::kServicePlant) + " did not become active before the run started");
+    startup.announce_if_all_active();
+    start_recorder(req, files, procs, reports, startup);
     // Its sensor writer matched by the recorder's reader, not only the other
     // way round: then sample 0 is in the file (start_gate.h).
     startup.await_recorder_matched(recorder::kLoopTopics);

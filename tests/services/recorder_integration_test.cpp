@@ -85,6 +85,14 @@ TEST(RecorderIntegration, MetricsFromTheRecordingEqualTheRunsAndEhsSims) {
                                   "--domain", "210", "--record", dir + "/rig.mcap"},
                                  dir + "/rig.log");
   ASSERT_EQ(rig.exit_code, 0) << rig.text;
+  // The recorder joins last, once ehs-rig has heard all four services and the
+  // held plant (one newcomer at a time, rig_runner.cpp), and still has every
+  // sample from 0 (below).
+  const auto all_active = rig.text.find("all four services active");
+  const auto recorder_started = rig.text.find("started ehs-recorder");
+  ASSERT_NE(all_active, std::string::npos) << rig.text;
+  ASSERT_NE(recorder_started, std::string::npos) << rig.text;
+  EXPECT_LT(all_active, recorder_started) << rig.text;
   const ts::Output sim = ts::run({ts::sim_bin(), "run", "--scenario", scenario, "--controller",
                                   "narc", "--out", dir + "/sim.csv", "--record",
                                   dir + "/sim.mcap"},
