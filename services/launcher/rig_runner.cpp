@@ -22,7 +22,6 @@
 #include "services/launcher/rig_startup.h"
 #include "services/launcher/run_records.h"
 #include "services/pubsub/dds_participant.h"
-#include "services/recorder/recorder_status.h"
 #include "services/topics/topic_names.h"
 
 namespace ehs::services {
@@ -217,13 +216,11 @@ RigRunResult run_rig_once(const RigRunRequest& req, std::chrono::steady_clock::t
     // One newcomer at a time: Fast DDS 2.9.1's handshakes race when a
     // participant discovers two at once (docs/security.md, "Known limits"),
     // so the recorder joins only once ehs-rig has heard the held plant.
-    startup.await([&] { return reports.active(topics::kServicePlant); },
-                  std::string(topics::kServicePlant) + " did not become active before the run started");
-    startup.announce_if_all_active();
+    startup.await_all_active();
     start_recorder(req, files, procs, reports, startup);
     // Its sensor writer matched by the recorder's reader, not only the other
     // way round: then sample 0 is in the file (start_gate.h).
-    startup.await_recorder_matched(recorder::kLoopTopics);
+    startup.await_recorder_matched();
     plant.signal(kStartGateSignal);
   }
   run_to_the_end(req, procs, reports, startup, plant, t_start);

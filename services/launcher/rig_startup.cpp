@@ -52,14 +52,25 @@ void RigStartup::await(const std::function<bool()>& ready, const std::string& no
   }
 }
 
-void RigStartup::await_recorder_matched(int topics) {
+void RigStartup::await_recorder_matched() {
   await(
       [&] {
-        return recorder::matched_from_detail(reports_.detail(topics::kServiceRecorder)) >= topics;
+        return recorder::matched_from_detail(reports_.detail(topics::kServiceRecorder)) >=
+               recorder::kLoopTopics;
       },
-      std::string(topics::kServiceRecorder) + " did not match the writers of " +
-          std::to_string(topics) + " of " + std::to_string(recorder::kLoopTopics) +
-          " loop topics within " + std::to_string(req_.rig.timing().startup_timeout_s()) + " s");
+      std::string(topics::kServiceRecorder) + " did not match the writers of all " +
+          std::to_string(recorder::kLoopTopics) + " loop topics within " +
+          std::to_string(req_.rig.timing().startup_timeout_s()) + " s");
+}
+
+void RigStartup::await_all_active() {
+  await(
+      [&] {
+        announce_if_all_active();
+        return announced_;
+      },
+      std::string(topics::kServiceLauncher) + " did not hear all four services active within " +
+          std::to_string(req_.rig.timing().startup_timeout_s()) + " s");
 }
 
 void RigStartup::await_loop_services_active() {

@@ -36,12 +36,14 @@ class RigStartup {
 
   // Waits until ready(); `not_ready` is the start-up timeout's message.
   void await(const std::function<bool()>& ready, const std::string& not_ready);
-  // The recorder has matched the writers of `topics` loop topics (loop topics
-  // are volatile: a late match loses samples): before the plant starts, the
-  // filter's, controller's and supervisor's; before its go, the plant's too.
-  void await_recorder_matched(int topics);
+  // The recorder has matched the writers of every loop topic (loop topics are
+  // volatile: a late match loses samples): then the held plant gets its go.
+  void await_recorder_matched();
   // Filter, controller and supervisor heard ACTIVE: then the plant may start.
   void await_loop_services_active();
+  // All four heard ACTIVE (the plant held, --hold-start), said as by
+  // watch_until_all_active: then the recorder may join, one newcomer.
+  void await_all_active();
   // Once per monitoring poll while the run goes: until ehs-rig has heard all
   // four loop services, says "all four services active after X s" when it
   // has (rig_bench reads it, docs/benchmarks.md), and otherwise stops the
