@@ -82,6 +82,7 @@ std::string stats_json(const msg::TimingStats& s) {
          ",\"lost\":" + u64(s.lost()) + ",\"duplicate\":" + u64(s.duplicate()) +
          ",\"rejected\":" + u64(s.rejected()) + ",\"watchdog_misses\":" + u64(s.watchdog_misses()) +
          ",\"deadline_misses\":" + u64(s.deadline_misses()) +
+         ",\"offered_deadline_misses\":" + u64(s.offered_deadline_misses()) +
          ",\"liveliness_lost\":" + u64(s.liveliness_lost()) + ",\"overruns\":" + u64(s.overruns()) +
          ",\"foreign\":" + u64(s.foreign()) +
          ",\"foreign_writer\":" + json_string(s.foreign_writer().to_string()) +
@@ -404,13 +405,15 @@ std::string misses_text(const Snapshot& snap) {
            std::to_string(s.consecutive_misses()) + " in a row now), " + u64(s.held_commands()) +
            " held, " + u64(s.safe_commands()) + " safe commands\n";
   }
-  out += "  service         topic                  watchdog deadline liveliness     lost overruns\n";
+  // deadline: requested by this input's reader; offered: by the service's loop output.
+  out += "  service         topic                  watchdog deadline  offered liveliness     lost overruns\n";
   for (const auto& [key, s] : snap.stats) {
     char b[256];
-    std::snprintf(b, sizeof b, "  %-15s %-20s %9llu %8llu %10llu %8llu %8llu\n",
+    std::snprintf(b, sizeof b, "  %-15s %-20s %9llu %8llu %8llu %10llu %8llu %8llu\n",
                   s.service().c_str(), s.topic().c_str(),
                   static_cast<unsigned long long>(s.watchdog_misses()),
                   static_cast<unsigned long long>(s.deadline_misses()),
+                  static_cast<unsigned long long>(s.offered_deadline_misses()),
                   static_cast<unsigned long long>(s.liveliness_lost()),
                   static_cast<unsigned long long>(s.lost()),
                   static_cast<unsigned long long>(s.overruns()));

@@ -140,7 +140,9 @@ std::vector<ControllerTraceRow> ControllerNode::take_trace() {
 
 msg::TimingStats ControllerNode::stats(std::int64_t now_ns, bool final_report) const {
   std::lock_guard<std::mutex> lock(mu_);
-  return monitor_.report(topics::kServiceController, now_ns, final_report);
+  msg::TimingStats s = monitor_.report(topics::kServiceController, now_ns, final_report);
+  s.offered_deadline_misses(out_.offered_deadline_misses());
+  return s;
 }
 
 }  // namespace ehs::services

@@ -50,7 +50,9 @@ bool FilterNode::received_any() const {
 
 msg::TimingStats FilterNode::stats(std::int64_t now_ns, bool final_report) const {
   std::lock_guard<std::mutex> lock(mu_);
-  return monitor_.report(topics::kServiceFilter, now_ns, final_report);
+  msg::TimingStats s = monitor_.report(topics::kServiceFilter, now_ns, final_report);
+  s.offered_deadline_misses(out_.offered_deadline_misses());
+  return s;
 }
 
 }  // namespace ehs::services

@@ -285,7 +285,9 @@ bool SupervisorNode::received_loop_inputs() const {
 
 msg::TimingStats SupervisorNode::request_stats(std::int64_t now_ns, bool final_report) const {
   std::lock_guard<std::mutex> lock(mu_);
-  return requests_.report(topics::kServiceSupervisor, now_ns, final_report);
+  msg::TimingStats s = requests_.report(topics::kServiceSupervisor, now_ns, final_report);
+  s.offered_deadline_misses(commands_.offered_deadline_misses());
+  return s;
 }
 
 msg::TimingStats SupervisorNode::sensor_stats(std::int64_t now_ns, bool final_report) const {

@@ -1,6 +1,5 @@
 #include "services/pubsub/dds_participant.h"
 
-#include <cstdio>
 #include <mutex>
 #include <set>
 
@@ -41,13 +40,6 @@ dds::DomainParticipantFactory* factory_with_profiles(const std::string& qos_file
 }
 
 }  // namespace
-
-void log_incompatible_qos(const std::string& participant, const std::string& topic,
-                          const char* side, std::uint32_t policy_id) {
-  std::fprintf(stderr, "%s: incompatible QoS on %s: this %s and a remote one disagree on %s; not matched\n",
-               participant.c_str(), topic.c_str(), side, qos_policy_name(policy_id).c_str());
-  std::fflush(stderr);
-}
 
 DdsParticipant::DdsParticipant(const config::RigConfig& rig, const std::string& qos_file,
                                const std::string& name)

@@ -49,11 +49,6 @@ class DdsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// One line on stderr: "<participant>: incompatible QoS on <topic>: this
-// <reader|writer> and a remote one disagree on <POLICY>; not matched".
-void log_incompatible_qos(const std::string& participant, const std::string& topic,
-                          const char* side, std::uint32_t policy_id);
-
 // Keeps a subscription alive; destroying it deletes the reader.
 class Subscription {
  public:
@@ -130,8 +125,7 @@ class DdsParticipant {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 
-// ---------------------------------------------------------------------------
-
+// The handles: each deletes its entity through its factory.
 template <class T>
 class DdsParticipant::Writer final : public Publisher<T>,
                                      public eprosima::fastdds::dds::DataWriterListener {
@@ -159,6 +153,11 @@ class DdsParticipant::Writer final : public Publisher<T>,
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
                static_cast<long double>(timeout_s))) == ReturnCode_t::RETCODE_OK;
   }
+  std::uint64_t offered_deadline_misses() const override { return deadline_misses_.load(); }
+  void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
+                                  const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& s) override {
+    deadline_misses_.store(static_cast<std::uint64_t>(s.total_count));
+  }
   void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
@@ -180,6 +179,7 @@ class DdsParticipant::Writer final : public Publisher<T>,
   std::string participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadline_misses_{0};
 };
 
 template <class T>

@@ -94,6 +94,8 @@ class InMemoryBus {
     int matched_readers() const override { return static_cast<int>(topic_->handlers.size()); }
     // Delivery is synchronous (pump()): nothing is ever unacknowledged.
     bool wait_acknowledged(double) override { return true; }
+    // The twin has no clock of its own: it offers no deadline.
+    std::uint64_t offered_deadline_misses() const override { return 0; }
 
    private:
     InMemoryBus* bus_;

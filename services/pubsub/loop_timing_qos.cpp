@@ -32,7 +32,7 @@ void request_loop_timing(eprosima::fastdds::dds::DataReaderQos& q, const config:
     return;
   }
   const config::RigTiming& t = rig.timing();
-  if (loop_deadline_applies(rig)) q.deadline().period = seconds(t.deadline_s());
+  if (loop_deadline_requested(rig)) q.deadline().period = seconds(t.deadline_s());
   q.liveliness().lease_duration =
       loop_liveliness_applies(rig) ? seconds(t.liveliness_lease_s()) : c_TimeInfinite;
 }

@@ -22,6 +22,9 @@ class Publisher {
   // Reliable topics: blocks until every matched reader acknowledged what was
   // published, or the timeout; true when all did. Best-effort: true at once.
   virtual bool wait_acknowledged(double timeout_s) = 0;
+  // DDS offered-deadline misses since the writer was created: the topic was
+  // not written within the deadline it offers (loop_timing_qos.h).
+  virtual std::uint64_t offered_deadline_misses() const = 0;
 };
 
 // Called with every valid sample and the wall-clock time it was received, ns.

@@ -1,5 +1,7 @@
 #include "services/pubsub/qos_mismatch.h"
 
+#include <cstdio>
+
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 
 namespace ehs::services {
@@ -27,6 +29,13 @@ std::string qos_policy_name(std::uint32_t policy_id) {
     case dds::DISABLEPOSITIVEACKS_QOS_POLICY_ID: return "DISABLE_POSITIVE_ACKS";
     default: return "policy " + std::to_string(policy_id);
   }
+}
+
+void log_incompatible_qos(const std::string& participant, const std::string& topic,
+                          const char* side, std::uint32_t policy_id) {
+  std::fprintf(stderr, "%s: incompatible QoS on %s: this %s and a remote one disagree on %s; not matched\n",
+               participant.c_str(), topic.c_str(), side, qos_policy_name(policy_id).c_str());
+  std::fflush(stderr);
 }
 
 void QosMismatches::incompatible(Side side, const std::string& topic, std::uint32_t policy_id,

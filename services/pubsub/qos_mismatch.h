@@ -17,6 +17,11 @@ namespace ehs::services {
 // "RELIABILITY", "DURABILITY", ...; "policy <id>" for an unknown one.
 std::string qos_policy_name(std::uint32_t policy_id);
 
+// One line on stderr: "<participant>: incompatible QoS on <topic>: this
+// <reader|writer> and a remote one disagree on <POLICY>; not matched".
+void log_incompatible_qos(const std::string& participant, const std::string& topic,
+                          const char* side, std::uint32_t policy_id);
+
 class QosMismatches {
  public:
   enum class Side { kReader, kWriter };

@@ -7,7 +7,7 @@ namespace ehs::services {
 
 enum class TopicKind {
   kLoop,         // sensor, filtered, command: best effort, deadline, AUTOMATIC liveliness
-                 // (deadline and lease in real time; in lockstep only if asked)
+                 // (deadline offered and lease in real time; in lockstep only if asked)
   // The valve request: as kLoop but MANUAL_BY_PARTICIPANT liveliness. Fast DDS
   // 2.9.1 lets any alive writer of one liveliness kind keep every reader of
   // that kind in a participant alive (eProsima/Fast-DDS#4373, fixed after
@@ -21,12 +21,18 @@ enum class TopicKind {
 
 inline constexpr const char* kParticipantProfile = "ehs_participant";
 
-// Whether the loop topics offer and request the DDS deadline: in real time
+// Whether the loop writers offer the DDS deadline: in real time
 // unless switched off (RigTiming.realtime_deadline), in lockstep only if
 // asked (RigTiming.lockstep_deadline says why).
 inline bool loop_deadline_applies(const config::RigConfig& rig) {
   return rig.clock() == config::RigConfig::REAL_TIME ? rig.timing().realtime_deadline()
                                                       : rig.timing().lockstep_deadline();
+}
+
+// Whether the loop services' readers request the deadline their writers offer
+// (RigTiming.loop_readers_request_deadline says why not by default).
+inline bool loop_deadline_requested(const config::RigConfig& rig) {
+  return loop_deadline_applies(rig) && rig.timing().loop_readers_request_deadline();
 }
 
 // Whether the loop topics offer and request a finite liveliness lease: always

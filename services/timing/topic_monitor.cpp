@@ -87,7 +87,8 @@ std::string describe(const msg::TimingStats& s) {
   char line[512];
   std::snprintf(line, sizeof line,
                 "%s @ %s: %llu received, %llu on time, %llu late, %llu too late, %llu lost, "
-                "%llu duplicate, %llu rejected; watchdog misses %llu, DDS deadline misses %llu, liveliness "
+                "%llu duplicate, %llu rejected; watchdog misses %llu, DDS deadline misses %llu requested / "
+                "%llu offered, liveliness "
                 "lost %llu, overruns %llu; age p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max "
                 "%.1f us",
                 s.topic().c_str(), s.service().c_str(),
@@ -100,6 +101,7 @@ std::string describe(const msg::TimingStats& s) {
                 static_cast<unsigned long long>(s.rejected()),
                 static_cast<unsigned long long>(s.watchdog_misses()),
                 static_cast<unsigned long long>(s.deadline_misses()),
+                static_cast<unsigned long long>(s.offered_deadline_misses()),
                 static_cast<unsigned long long>(s.liveliness_lost()),
                 static_cast<unsigned long long>(s.overruns()), s.latency_p50_us(),
                 s.latency_p99_us(), s.latency_p999_us(), s.latency_max_us());

@@ -103,6 +103,13 @@ ehs_add_test(services_loop_timing_qos_test
   LIBS ehs_rig_dds
   LABELS unit)
 
+# Where the real-time loop's DDS deadline is checked: the writer offers and
+# counts, the reader requests only if asked (two participants, domains 177-178).
+ehs_add_test(services_loop_deadline_test
+  SOURCES loop_deadline_integration_test.cpp
+  LIBS ehs_rig_dds
+  LABELS integration)
+
 # ehs-recorder (docs/recording.md). The loop logic without DDS and the wire
 # bytes (PubSubType::serialize = recording/cdr_codec.h); then the real
 # recorder on the rig. Domains 210-214 and 220: the brief asked for

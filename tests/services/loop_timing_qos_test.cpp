@@ -1,5 +1,7 @@
 // The loop topics' timing QoS (services/pubsub/loop_timing_qos.h): a loop
-// service's reader requests the rig's deadline and lease where they apply;
+// writer offers the rig's deadline and lease where they apply, a loop
+// service's reader requests the lease, and the deadline only if asked
+// (RigTiming.loop_readers_request_deadline);
 // an observer's (the recorder's) requests neither, so no received sample
 // re-arms a timer of Fast DDS's event thread, and every loop writer matches.
 #include <gtest/gtest.h>
@@ -18,14 +20,28 @@ config::RigConfig real_time_rig() {
   return rig;
 }
 
-TEST(LoopTimingQos, AJudgingReaderRequestsTheRigsDeadlineAndLeaseInRealTime) {
+TEST(LoopTimingQos, AJudgingReaderRequestsTheLeaseButNoDeadlineInRealTimeByDefault) {
   const config::RigConfig rig = real_time_rig();
   eprosima::fastdds::dds::DataReaderQos q;
   request_loop_timing(q, rig, ReaderTiming::kJudged);
-  EXPECT_EQ(q.deadline().period, Duration_t(static_cast<long double>(rig.timing().deadline_s())));
   EXPECT_EQ(q.liveliness().lease_duration,
             Duration_t(static_cast<long double>(rig.timing().liveliness_lease_s())));
-  EXPECT_NE(q.deadline().period, c_TimeInfinite);
+  EXPECT_EQ(q.deadline().period, c_TimeInfinite) << "the writers offer it; the readers need not";
+}
+
+TEST(LoopTimingQos, AskedAJudgingReaderRequestsTheDeadlineTheWritersOffer) {
+  config::RigConfig rig = real_time_rig();
+  rig.mutable_timing()->set_loop_readers_request_deadline(true);
+  eprosima::fastdds::dds::DataReaderQos q;
+  request_loop_timing(q, rig, ReaderTiming::kJudged);
+  eprosima::fastdds::dds::DataWriterQos w;
+  offer_loop_timing(w, rig);
+  EXPECT_EQ(q.deadline().period, Duration_t(static_cast<long double>(rig.timing().deadline_s())));
+  EXPECT_EQ(q.deadline().period, w.deadline().period);
+  rig.mutable_timing()->set_realtime_deadline(false);  // no deadline at all: nothing to request
+  eprosima::fastdds::dds::DataReaderQos off;
+  request_loop_timing(off, rig, ReaderTiming::kJudged);
+  EXPECT_EQ(off.deadline().period, c_TimeInfinite);
 }
 
 TEST(LoopTimingQos, AnObserverRequestsNoDeadlineAndNoLeaseWhateverTheClock) {

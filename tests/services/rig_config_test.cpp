@@ -129,6 +129,12 @@ TEST(RigConfig, DdsDeadlineIsARealTimeContract) {
   EXPECT_FALSE(loop_deadline_applies(rig)) << "switched off: the own watchdog alone counts";
   rig.mutable_timing()->set_lockstep_deadline(true);
   EXPECT_FALSE(loop_deadline_applies(rig)) << "lockstep_deadline is lockstep's";
+  rig.mutable_timing()->set_realtime_deadline(true);
+  EXPECT_FALSE(loop_deadline_requested(rig)) << "the writers offer it, the readers request none";
+  rig.mutable_timing()->set_loop_readers_request_deadline(true);
+  EXPECT_TRUE(loop_deadline_requested(rig));
+  rig.mutable_timing()->set_realtime_deadline(false);
+  EXPECT_FALSE(loop_deadline_requested(rig)) << "nothing offered, nothing requested";
 }
 
 TEST(RigConfig, DdsLivelinessLeaseIsARealTimeContract) {

@@ -337,7 +337,7 @@ TEST(RigIntegration, RealTimeWithoutTheDdsDeadlineRunsAndCountsNoDdsMiss) {
   for (std::string line; std::getline(lines, line);) {
     if (line.find(" received, ") == std::string::npos) continue;
     ++hops;
-    EXPECT_NE(line.find("DDS deadline misses 0,"), std::string::npos) << line;
+    EXPECT_NE(line.find("DDS deadline misses 0 requested / 0 offered,"), std::string::npos) << line;
   }
   EXPECT_EQ(hops, 5) << rig.text;  // the five loop inputs' reports
 }
