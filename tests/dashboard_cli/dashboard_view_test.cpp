@@ -40,6 +40,24 @@ TEST(DashboardView, JsonEscapesAndCarriesTheFields) {
       << f;
 }
 
+// `ehsctl misses`: the reader's requested-deadline misses and the service's
+// own output's offered ones are two columns, and two JSON fields.
+TEST(DashboardView, MissesShowTheRequestedAndTheOfferedDeadlineMisses) {
+  Snapshot snap;
+  msg::TimingStats s;
+  s.service("ehs-filter");
+  s.topic("ehs/sensor_sample");
+  s.watchdog_misses(7);
+  s.deadline_misses(0);
+  s.offered_deadline_misses(42);
+  snap.stats[{"ehs-filter", "ehs/sensor_sample"}] = s;
+  const std::string t = misses_text(snap);
+  EXPECT_NE(t.find("watchdog deadline  offered liveliness"), std::string::npos) << t;
+  EXPECT_NE(t.find("ehs/sensor_sample            7        0       42"), std::string::npos) << t;
+  const std::string j = misses_json(snap);
+  EXPECT_NE(j.find("\"deadline_misses\":0,\"offered_deadline_misses\":42"), std::string::npos) << j;
+}
+
 TEST(DashboardView, WatchHasAnAnsiAndAPlainForm) {
   Snapshot snap;
   snap.status = faulted();
