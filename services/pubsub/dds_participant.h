@@ -4,10 +4,8 @@
 // discovery, participant lease) on top of the XML profile file, and typed
 // publishers and subscriptions whose QoS is the profile of their TopicKind
 // with the rig config's deadline and liveliness applied to loop topics.
-// Ownership: Fast DDS creates its entities and hands out raw pointers to
-// them; this class and the returned handles (Writer, Reader) are their only
-// owners and delete them through their factories in their destructors, so no
-// pointer outlives its owner and no caller ever sees one.
+// Fast DDS hands out raw pointers to its entities; this class and the handles
+// (Writer, Reader) own them and delete them through their factories.
 
 #include <atomic>
 #include <cstdint>
@@ -137,9 +135,7 @@ class DdsParticipant::Writer final : public Publisher<T>,
         participant_(std::move(participant)) {
     matches_->matched(EndpointMatches::Side::kWriter, topic_, 0);
     writer_ = pub_->create_datawriter(topic, qos, this);
-    if (writer_ == nullptr) {
-      throw DdsError("cannot create the writer of " + topic->get_name());
-    }
+    if (writer_ == nullptr) throw DdsError("cannot create the writer of " + topic->get_name());
   }
   ~Writer() override {
     // Reliable state topics: give readers a moment to get the last samples.
@@ -147,13 +143,16 @@ class DdsParticipant::Writer final : public Publisher<T>,
     pub_->delete_datawriter(writer_);
   }
   // Fast DDS 2.9's write() takes a void*, but only reads the sample.
-  void publish(const T& sample) override { writer_->write(const_cast<T*>(&sample)); }
+  void publish(const T& sample) override {
+    writer_->write(const_cast<T*>(&sample));
+    closed_misses_.store(deadline_misses_.load());
+  }
   int matched_readers() const override { return matched_.load(); }
   bool wait_acknowledged(double timeout_s) override {
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
                static_cast<long double>(timeout_s))) == ReturnCode_t::RETCODE_OK;
   }
-  std::uint64_t offered_deadline_misses() const override { return deadline_misses_.load(); }
+  std::uint64_t offered_deadline_misses() const override { return closed_misses_.load(); }
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter*,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& s) override {
     deadline_misses_.store(static_cast<std::uint64_t>(s.total_count));
@@ -179,7 +178,8 @@ class DdsParticipant::Writer final : public Publisher<T>,
   std::string participant_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
   std::atomic<int> matched_{0};
-  std::atomic<std::uint64_t> deadline_misses_{0};
+  std::atomic<std::uint64_t> deadline_misses_{0};  // Fast DDS's count, the tail's included
+  std::atomic<std::uint64_t> closed_misses_{0};    // its count at the latest write (publisher.h)
 };
 
 template <class T>

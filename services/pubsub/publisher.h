@@ -23,7 +23,10 @@ class Publisher {
   // published, or the timeout; true when all did. Best-effort: true at once.
   virtual bool wait_acknowledged(double timeout_s) = 0;
   // DDS offered-deadline misses since the writer was created: the topic was
-  // not written within the deadline it offers (loop_timing_qos.h).
+  // not written within the deadline it offers (loop_timing_qos.h). A gap
+  // counts once a later write closed it: Fast DDS counts a miss every
+  // deadline after the last write for as long as the writer lives, and the
+  // silence after a run's last sample is no miss of the loop.
   virtual std::uint64_t offered_deadline_misses() const = 0;
 };
 

@@ -1,7 +1,7 @@
 // Where the DDS deadline of a real-time loop topic is checked
 // (RigTiming.loop_readers_request_deadline): by default the writer offers it
-// and counts what it misses, and the loop reader requests none, so no
-// received sample re-arms a deadline timer; asked, the reader requests it and
+// and counts each gap that its next write closes, and the loop reader requests
+// none, so no received sample re-arms a deadline timer; asked, the reader requests it and
 // counts its misses too. Either way writer and reader match. Two participants
 // in this process, real-time rig file, domains 177 and 178 (one per test).
 #include <atomic>
@@ -52,8 +52,8 @@ struct Hop {
         [this](const msg::SensorSample&, std::int64_t) { received.fetch_add(1); }, std::move(ev));
   }
 
-  // Matched, one sample delivered, then silence for many deadlines.
-  void write_once_then_fall_silent() {
+  // Matched, one sample delivered, then silence for ten deadlines.
+  void write_then_fall_silent() {
     ASSERT_TRUE(eventually([&] { return out->matched_readers() == 1 && in->matched_writers() == 1; },
                            milliseconds(10000)))
         << "the loop writer and reader never matched";
@@ -75,14 +75,18 @@ struct Hop {
 
 TEST(LoopDeadline, ByDefaultTheWriterCountsWhatItMissesAndTheReaderRequestsNone) {
   Hop hop(false, 177);
-  hop.write_once_then_fall_silent();
+  hop.write_then_fall_silent();
+  EXPECT_EQ(hop.out->offered_deadline_misses(), 0u)
+      << "a silence no write has ended yet (a run's tail) was counted";
+  hop.out->publish(msg::SensorSample());
   EXPECT_GE(hop.out->offered_deadline_misses(), 1u) << "ten deadlines of silence went uncounted";
   EXPECT_EQ(hop.requested_misses.load(), 0u) << "the loop reader requested the deadline";
 }
 
 TEST(LoopDeadline, AskedTheReaderRequestsItTooAndCountsItsMisses) {
   Hop hop(true, 178);
-  hop.write_once_then_fall_silent();
+  hop.write_then_fall_silent();
+  hop.out->publish(msg::SensorSample());
   EXPECT_GE(hop.out->offered_deadline_misses(), 1u);
   EXPECT_GE(hop.requested_misses.load(), 1u) << "the reader asked but counted no miss";
 }
