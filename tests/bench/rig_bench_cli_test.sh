@@ -23,15 +23,17 @@ check "context switches per step for both" "[ \$(grep -c 'context switches per s
 check "the pair table has the ratio and a median row" "grep -q 'rig/floor' '$tmp/out' && grep -Eq '^ +med +[0-9]' '$tmp/out'"
 check "each floor process is listed" "[ \$(grep -A8 '^floor, pair 1:' '$tmp/out' | grep -cE '^  ehs-(plant|filter|controller|supervisor) ') -eq 4 ]"
 
-# 4 s, not 1: the discovery time is ehs-rig's own reader hearing all four
-# services ACTIVE; a stalled handshake of ehs-rig's with the plant starts the
+# 20 s, not 1: the discovery time is ehs-rig's own reader hearing all four
+# services ACTIVE; a stalled handshake of ehs-rig's with a service starts the
 # rig again only security.handshake_timeout_s (3 s) after discovery
-# (services/launcher/rig_startup.h), and a shorter run ends before that.
-"$bench" --mode lockstep --seconds 4 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
+# (services/launcher/rig_startup.h), and a run that ends before that has no
+# discovery time. Lockstep seconds are plant time: 4 s (4000 steps) took
+# 1.3 s of wall time at 3000 steps/s, and a fresh-clone CI failed so.
+"$bench" --mode lockstep --seconds 20 --secure sign --vs-insecure 1 --domain $domain >"$tmp/sec" 2>&1; rc=$?
 cat "$tmp/sec"
 check "--secure sign --vs-insecure 1 exits 0" "[ $rc -eq 0 ]"
-check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 1:' '$tmp/sec' | grep -q 'stepped 4000 samples'"
-check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 4000 samples'"
+check "the secure rig stepped every sample" "grep -A1 '^secure rig (sign), pair 1:' '$tmp/sec' | grep -q 'stepped 20000 samples'"
+check "the insecure rig stepped every sample" "grep -A1 '^insecure rig, pair 1:' '$tmp/sec' | grep -q 'stepped 20000 samples'"
 check "both rigs' discovery times" "[ \$(grep -cE 'all four services active [0-9]+[.][0-9]+ s after ehs-rig started' '$tmp/sec') -eq 2 ]"
 check "the secure pair table" "grep -q 'sec/insec' '$tmp/sec' && grep -Eq '^ +med +[0-9]' '$tmp/sec'"
 "$bench" --mode lockstep --seconds 1 --secure none --vs-floor 1 --domain $domain --keep "$tmp/keep" >"$tmp/sfloor" 2>&1; rc=$?
